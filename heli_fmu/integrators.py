@@ -1,0 +1,158 @@
+"""Time marching (section 3.3) and the periodic inner loop of trim (section 3.1).
+
+The step is set as an azimuth increment: h = d_azimuth / Omega. Integrators: explicit
+Euler (the low-order reference) and classical RK4. ``advance`` integrates any interval H
+exactly at the configured step: floor(H/h) full steps, then one partial step for the
+rest, so any communication step of a co-simulation is honoured.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .conventions import (EULER, IAZIMUTH, IBETA, IBETA_DOT, ILAMBDA, IP, IQ, IR, ITHETA,
+                          IU, IV, IW, N_AUX, N_BLADES, N_STATES, DYNAMIC)
+from .dynamics import derivatives
+from .jit import njit
+
+TWO_PI = 2.0 * math.pi
+
+#: divergence bounds of advance(): beyond them the model is meaningless
+MAX_SPEED = 500.0       # m/s, each of u, v, w
+MAX_RATE = 50.0         # rad/s, each of p, q, r
+MAX_FLAP = 1.5          # rad, each blade
+MAX_PITCH = 1.5         # rad, Euler pitch (the Euler angles are singular at pi/2)
+
+
+@njit
+def _step(x, controls, p, h, method, first, frozen, k1, k2, k3, k4, xt, aux1, aux, wk):
+    """One step of length h on the states x[first:], in place. On return k1 and aux1
+    hold f(x) and the auxiliary values at the start of the step."""
+    n = x.shape[0]
+    derivatives(x, controls, p, frozen, k1, aux1, wk)
+    if method == EULER:
+        for i in range(first, n):
+            x[i] += h * k1[i]
+        return
+    for i in range(n):
+        xt[i] = x[i] + 0.5 * h * k1[i] if i >= first else x[i]
+    derivatives(xt, controls, p, frozen, k2, aux, wk)
+    for i in range(n):
+        xt[i] = x[i] + 0.5 * h * k2[i] if i >= first else x[i]
+    derivatives(xt, controls, p, frozen, k3, aux, wk)
+    for i in range(n):
+        xt[i] = x[i] + h * k3[i] if i >= first else x[i]
+    derivatives(xt, controls, p, frozen, k4, aux, wk)
+    for i in range(first, n):
+        x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit
+def check_state(x):
+    """0 if the state is finite and within the bounds, else 1 + index of the first bad state."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return 1 + i
+    for i in (IU, IV, IW):
+        if abs(x[i]) > MAX_SPEED:
+            return 1 + i
+    for i in (IP, IQ, IR):
+        if abs(x[i]) > MAX_RATE:
+            return 1 + i
+    if abs(x[ITHETA]) > MAX_PITCH:
+        return 1 + ITHETA
+    for k in range(N_BLADES):
+        if abs(x[IBETA + k]) > MAX_FLAP:
+            return 1 + IBETA + k
+    return 0
+
+
+@njit
+def advance(x, controls, p, h, H, method):
+    """Integrate x over the interval H (s) at step h (s), in place.
+
+    Returns 0, or 1 + the index of the first state that left its bounds (the state is
+    then left as it was at the start of the failing step)."""
+    k1 = np.empty(N_STATES)
+    k2 = np.empty(N_STATES)
+    k3 = np.empty(N_STATES)
+    k4 = np.empty(N_STATES)
+    xt = np.empty(N_STATES)
+    x_prev = np.empty(N_STATES)
+    aux1 = np.empty(N_AUX)
+    aux = np.empty(N_AUX)
+    wk = np.empty((N_BLADES, 8))
+    n_full = int(math.floor(H / h + 1e-9))
+    rest = H - n_full * h
+    if rest < 1e-9 * h:
+        rest = 0.0
+    n_total = n_full + (1 if rest > 0.0 else 0)
+    for i in range(n_total):
+        step = h if i < n_full else rest
+        x_prev[:] = x
+        _step(x, controls, p, step, method, 0, False, k1, k2, k3, k4, xt, aux1, aux, wk)
+        x[IAZIMUTH] = x[IAZIMUTH] % TWO_PI
+        status = check_state(x)
+        if status != 0:
+            x[:] = x_prev
+            return status
+    return 0
+
+
+@njit
+def periodic_solution(x, controls, p, steps_per_rev, tol, max_revs, xdot_mean, aux_mean):
+    """Inner loop: the body held at x, integrate flap (and dynamic inflow) with RK4 at
+    2 pi / steps_per_rev azimuth until two consecutive revolutions differ by less than
+    tol (max norm over the stations); average the body accelerations and aux values of
+    the last revolution over its azimuth stations.
+
+    x is updated in place with the periodic rotor state at its starting azimuth.
+    Returns (revolutions run, last revolution-to-revolution difference).
+    """
+    n_rotor = 2 * N_BLADES + (3 if p.inflow == DYNAMIC else 0)
+    prev = np.zeros((steps_per_rev, n_rotor))
+    cur = np.zeros((steps_per_rev, n_rotor))
+    k1 = np.empty(N_STATES)
+    k2 = np.empty(N_STATES)
+    k3 = np.empty(N_STATES)
+    k4 = np.empty(N_STATES)
+    xt = np.empty(N_STATES)
+    aux1 = np.empty(N_AUX)
+    aux = np.empty(N_AUX)
+    wk = np.empty((N_BLADES, 8))
+    h = TWO_PI / steps_per_rev / p.Omega
+    az0 = x[IAZIMUTH]
+    err = np.inf
+    revs = 0
+    for rev in range(max_revs):
+        xdot_mean[:] = 0.0
+        aux_mean[:] = 0.0
+        for i in range(steps_per_rev):
+            for j in range(2 * N_BLADES):
+                cur[i, j] = x[IBETA + j]
+            for j in range(n_rotor - 2 * N_BLADES):
+                cur[i, 2 * N_BLADES + j] = x[ILAMBDA + j]
+            _step(x, controls, p, h, 1, IBETA, True, k1, k2, k3, k4, xt, aux1, aux, wk)
+            for j in range(N_STATES):
+                xdot_mean[j] += k1[j]
+            for j in range(N_AUX):
+                aux_mean[j] += aux1[j]
+        x[IAZIMUTH] = az0
+        revs = rev + 1
+        if rev > 0:
+            err = 0.0
+            for i in range(steps_per_rev):
+                for j in range(n_rotor):
+                    d = abs(cur[i, j] - prev[i, j])
+                    if d > err:
+                        err = d
+            if err < tol:
+                break
+        prev[:, :] = cur
+    for j in range(N_STATES):
+        xdot_mean[j] /= steps_per_rev
+    for j in range(N_AUX):
+        aux_mean[j] /= steps_per_rev
+    return revs, err

@@ -1,0 +1,109 @@
+"""Linearisation (section 3.2): forward differences about trim, x' = A x + B u.
+
+Each perturbed derivative comes from a converged inner periodic loop (flap, and inflow for
+the time-varying models), so the low-frequency flap-body coupling is quasi-static, as in
+the paper. Uniform and Drees inflow keep their trim values. Perturbation sizes are the
+paper's baseline (1 m/s, 0.1 rad/s, 0.1 rad, controls 0.1 rad) times a scale factor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from . import conventions as C
+from .integrators import periodic_solution
+from .trim import INNER_TOLERANCE, MAX_INNER_REVS, STEPS_PER_REV, OperatingPoint, TrimError
+
+BASELINE_STATE = np.array([1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1, 0.1])   # m/s, rad/s, rad
+BASELINE_CONTROL = np.array([0.1, 0.1, 0.1, 0.1])                       # rad
+
+
+@dataclass
+class LinearModel:
+    """x' = A x + B u, y = C x + D u about a trim point; SI units."""
+
+    A: np.ndarray
+    B: np.ndarray
+    states: tuple = C.BODY_STATES
+    inputs: tuple = C.CONTROLS
+    perturbation_scale: float = 1.0
+
+    @property
+    def C(self) -> np.ndarray:
+        return np.eye(len(self.states))
+
+    @property
+    def D(self) -> np.ndarray:
+        return np.zeros((len(self.states), len(self.inputs)))
+
+    def eigenvalues(self) -> np.ndarray:
+        """Poles sorted by real part (most negative first), conjugates together."""
+        ev = np.linalg.eigvals(self.A)
+        return ev[np.lexsort((-ev.imag, ev.real))]
+
+    def damp(self):
+        """(natural frequency rad/s, damping ratio, poles), as python-control's damp()."""
+        poles = self.eigenvalues()
+        wn = np.abs(poles)
+        zeta = np.where(wn > 0, -poles.real / np.where(wn > 0, wn, 1.0), 1.0)
+        return wn, zeta, poles
+
+    def step_response(self, control: str, size: float, time: np.ndarray,
+                      step_time: float = 0.0) -> np.ndarray:
+        """States (len(time), 8) after a step of size (rad) in one control at step_time,
+        exact for the piecewise-constant input (matrix exponential)."""
+        j = self.inputs.index(control)
+        n = len(self.states)
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n] = self.A
+        M[:n, n] = self.B[:, j] * size
+        out = np.zeros((len(time), n))
+        for i, t in enumerate(time):
+            tau = t - step_time
+            if tau > 0:
+                out[i] = scipy.linalg.expm(M * tau)[:n, n]
+        return out
+
+    def as_dict(self) -> dict:
+        return {
+            "states": list(self.states), "controls": list(self.inputs),
+            "perturbation_scale": self.perturbation_scale,
+            "A": self.A.tolist(), "B": self.B.tolist(),
+            "eigenvalues": [[float(e.real), float(e.imag)] for e in self.eigenvalues()],
+        }
+
+
+def body_derivatives(params, x, controls) -> np.ndarray:
+    """Mean body derivatives (u'..Phi') over a converged revolution at state x."""
+    x = x.copy()
+    xdot = np.zeros(C.N_STATES)
+    aux = np.zeros(C.N_AUX)
+    revs, err = periodic_solution(x, controls, params, STEPS_PER_REV, INNER_TOLERANCE,
+                                  MAX_INNER_REVS, xdot, aux)
+    if not err < 1e3 * INNER_TOLERANCE:
+        raise TrimError(f"inner periodic loop did not converge in {revs} revolutions "
+                        f"while linearising (difference {err:.3g})")
+    return xdot[:C.N_BODY].copy()
+
+
+def linearize(params, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
+    """Forward-difference A (8x8) and B (8x4) about op."""
+    if not np.isfinite(perturbation_scale) or perturbation_scale <= 0:
+        raise ValueError(f"perturbation scale must be positive, got {perturbation_scale!r}")
+    f0 = body_derivatives(params, op.x0, op.controls)
+    A = np.empty((C.N_BODY, C.N_BODY))
+    B = np.empty((C.N_BODY, len(C.CONTROLS)))
+    for j in range(C.N_BODY):
+        d = BASELINE_STATE[j] * perturbation_scale
+        x = op.x0.copy()
+        x[j] += d
+        A[:, j] = (body_derivatives(params, x, op.controls) - f0) / d
+    for j in range(len(C.CONTROLS)):
+        d = BASELINE_CONTROL[j] * perturbation_scale
+        u = op.controls.copy()
+        u[j] += d
+        B[:, j] = (body_derivatives(params, op.x0, u) - f0) / d
+    return LinearModel(A, B, perturbation_scale=perturbation_scale)

@@ -1,0 +1,46 @@
+"""The native API: a helicopter with an inflow model, trimmed, linearised and flown.
+
+    model = HelicopterModel(load_helicopter(), inflow="drees")
+    op = model.trim(FlightCondition(mu=0.05))          # raises TrimError naming the residual
+    lin = model.linearize(op, perturbation_scale=0.1)  # LinearModel(A, B, ...)
+    wn, zeta, poles = lin.damp()
+    run = model.simulate(op, duration=5.0, azimuth_step_deg=0.5, integrator="rk4",
+                         inputs=[Step("theta_0", math.radians(1.0), 0.5)])
+"""
+
+from __future__ import annotations
+
+from . import conventions as C
+from .config import Helicopter, load_helicopter
+from .kernel_params import DEFAULT_STATIONS, kernel_params
+from .linearize import LinearModel, linearize
+from .simulate import SimulationResult, Simulator, simulate
+from .trim import FlightCondition, OperatingPoint, Trimmer
+
+
+class HelicopterModel:
+    """Helicopter data plus an inflow model, compiled into kernel parameters once."""
+
+    def __init__(self, helicopter: Helicopter | None = None, inflow: str = "dynamic",
+                 stations: int = DEFAULT_STATIONS):
+        self.helicopter = helicopter if helicopter is not None else load_helicopter()
+        self.inflow_id = C.inflow_id(inflow)
+        self.inflow = C.INFLOW_MODELS[self.inflow_id]
+        if not isinstance(stations, int) or stations < 2:
+            raise ValueError(f"blade stations must be an integer >= 2, got {stations!r}")
+        self.params = kernel_params(self.helicopter, self.inflow_id, stations)
+
+    def trim(self, condition: FlightCondition | None = None) -> OperatingPoint:
+        return Trimmer(self.params, self.inflow).solve(condition or FlightCondition())
+
+    def linearize(self, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
+        return linearize(self.params, op, perturbation_scale)
+
+    def simulator(self, op: OperatingPoint, azimuth_step_deg: float = 0.5,
+                  integrator: str = "rk4") -> Simulator:
+        return Simulator(self.params, op, azimuth_step_deg, integrator)
+
+    def simulate(self, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,
+                 integrator: str = "rk4", inputs=(), output_interval=None) -> SimulationResult:
+        return simulate(self.params, op, duration, azimuth_step_deg, integrator, inputs,
+                        output_interval)

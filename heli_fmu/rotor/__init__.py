@@ -1,0 +1,1 @@
+"""Main and tail rotor: blade-element aerodynamics, flapping, multi-blade coordinates."""

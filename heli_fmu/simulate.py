@@ -1,0 +1,276 @@
+"""Non-linear time response (section 3.3).
+
+A ``Simulator`` holds the full state (body, position, blades, inflow, azimuth) and
+advances it at a fixed azimuth step with the chosen integrator; it is what the FMU
+wraps. ``simulate`` runs a whole case with piecewise-constant control inputs, applied
+exactly at their times.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import conventions as C
+from .integrators import advance
+from .outputs import N_OUTPUTS, output_vector
+from .trim import OperatingPoint
+
+MIN_AZIMUTH_STEP_DEG = 0.01
+MAX_AZIMUTH_STEP_DEG = 30.0
+
+
+class SimulationDiverged(RuntimeError):
+    """A state left its bounds (or became non-finite); the message names it."""
+
+
+def time_step(params, azimuth_step_deg: float) -> float:
+    """Integration step (s) for an azimuth increment in degrees."""
+    if not (isinstance(azimuth_step_deg, (int, float)) and math.isfinite(azimuth_step_deg)
+            and MIN_AZIMUTH_STEP_DEG <= azimuth_step_deg <= MAX_AZIMUTH_STEP_DEG):
+        raise ValueError(f"azimuth step must be between {MIN_AZIMUTH_STEP_DEG} and "
+                         f"{MAX_AZIMUTH_STEP_DEG} deg, got {azimuth_step_deg!r}")
+    return math.radians(azimuth_step_deg) / params.Omega
+
+
+@dataclass(frozen=True)
+class Step:
+    """A step of size (rad) in one control at a time (s)."""
+
+    control: str
+    size: float
+    time: float = 0.0
+
+    def __post_init__(self):
+        _check_input(self.control, self.size, self.time)
+
+    def value(self, t: float) -> float:
+        return self.size if t >= self.time - 1e-9 else 0.0
+
+    def change_times(self) -> tuple:
+        return (self.time,)
+
+
+@dataclass(frozen=True)
+class Doublet:
+    """+size for width seconds from time, then -size for width seconds."""
+
+    control: str
+    size: float
+    time: float = 0.0
+    width: float = 1.0
+
+    def __post_init__(self):
+        _check_input(self.control, self.size, self.time)
+        if not (math.isfinite(self.width) and self.width > 0):
+            raise ValueError(f"doublet width must be positive, got {self.width!r}")
+
+    def value(self, t: float) -> float:
+        tau = t - self.time + 1e-9
+        if tau < 0 or tau >= 2 * self.width:
+            return 0.0
+        return self.size if tau < self.width else -self.size
+
+    def change_times(self) -> tuple:
+        return (self.time, self.time + self.width, self.time + 2 * self.width)
+
+
+@dataclass(frozen=True)
+class Multistep3211:
+    """3-2-1-1: +size, -size, +size, -size for 3, 2, 1, 1 times width seconds."""
+
+    control: str
+    size: float
+    time: float = 0.0
+    width: float = 0.5
+
+    def __post_init__(self):
+        _check_input(self.control, self.size, self.time)
+        if not (math.isfinite(self.width) and self.width > 0):
+            raise ValueError(f"3-2-1-1 width must be positive, got {self.width!r}")
+
+    def value(self, t: float) -> float:
+        tau = t - self.time + 1e-9
+        edges = np.cumsum([0, 3, 2, 1, 1]) * self.width
+        for i in range(4):
+            if edges[i] <= tau < edges[i + 1]:
+                return self.size if i % 2 == 0 else -self.size
+        return 0.0
+
+    def change_times(self) -> tuple:
+        return tuple(self.time + e * self.width for e in (0, 3, 5, 6, 7))
+
+
+def _check_input(control, size, time):
+    if control not in C.CONTROLS:
+        raise ValueError(f"unknown control {control!r}; choose from {', '.join(C.CONTROLS)}")
+    if not math.isfinite(size) or not math.isfinite(time) or time < 0:
+        raise ValueError(f"input on {control} needs a finite size and a time >= 0")
+
+
+def parse_step(text: str) -> Step:
+    """'theta_0=1.0@0.5' -> Step(theta_0, 1 deg in rad, at 0.5 s)."""
+    try:
+        name, rest = text.split("=", 1)
+        size, _, at = rest.partition("@")
+        size_deg = float(size)
+        t = float(at) if at else 0.0
+    except ValueError:
+        raise ValueError(f"step {text!r} is not of the form CONTROL=DEG@SECONDS "
+                         f"(for example theta_0=1.0@0.5)") from None
+    return Step(name.strip(), math.radians(size_deg), t)
+
+
+class Simulator:
+    """Full non-linear state advanced at a fixed azimuth step.
+
+    Args:
+        params: KernelParams of the model.
+        op: trimmed operating point (initial state and trim controls).
+        azimuth_step_deg: integration step as an azimuth increment (deg).
+        integrator: 'rk4' or 'euler'.
+    """
+
+    def __init__(self, params, op: OperatingPoint, azimuth_step_deg: float = 0.5,
+                 integrator: str = "rk4"):
+        self.params = params
+        self.h = time_step(params, azimuth_step_deg)
+        self.azimuth_step_deg = float(azimuth_step_deg)
+        self.method = C.integrator_id(integrator)
+        self.op = op
+        self.trim_controls = op.controls.copy()
+        self.reset()
+
+    def reset(self) -> None:
+        self.x = self.op.x0.copy()
+        self.controls = self.trim_controls.copy()
+        self.time = 0.0
+
+    def set_controls(self, controls) -> None:
+        c = np.asarray(controls, dtype=float)
+        if c.shape != (4,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"controls must be 4 finite angles (rad), got {controls!r}")
+        self.controls = c.copy()
+
+    def advance(self, interval: float) -> None:
+        """Integrate over interval (s): full steps, then one partial step."""
+        if not (math.isfinite(interval) and interval >= 0):
+            raise ValueError(f"interval must be finite and >= 0, got {interval!r}")
+        status = advance(self.x, self.controls, self.params, self.h, interval, self.method)
+        if status:
+            i = status - 1
+            raise SimulationDiverged(
+                f"state {C.STATE_NAMES[i]} left its bounds near t = {self.time:.4f} s "
+                f"(value {self.x[i]:.4g} before the failing step)")
+        self.time += interval
+
+    def outputs(self) -> np.ndarray:
+        out = np.empty(N_OUTPUTS)
+        output_vector(self.x, self.controls, self.params, out)
+        return out
+
+    def get_state(self) -> np.ndarray:
+        """Everything that determines the future: state, controls, time."""
+        return np.concatenate([self.x, self.controls, [self.time]])
+
+    def set_state(self, s) -> None:
+        s = np.asarray(s, dtype=float)
+        n = C.N_STATES
+        if s.shape != (n + 5,):
+            raise ValueError(f"a simulator state has {n + 5} numbers, got {s.shape}")
+        self.x = s[:n].copy()
+        self.controls = s[n:n + 4].copy()
+        self.time = float(s[n + 4])
+
+
+@dataclass
+class SimulationResult:
+    time: np.ndarray
+    outputs: np.ndarray          # (n, len(OUTPUT_NAMES))
+    controls: np.ndarray         # (n, 4)
+    names: tuple = C.OUTPUT_NAMES
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name == "time":
+            return self.time
+        if name in C.CONTROLS:
+            return self.controls[:, C.CONTROLS.index(name)]
+        return self.outputs[:, self.names.index(name)]
+
+    @property
+    def columns(self) -> tuple:
+        return ("time", *self.names, *C.CONTROLS)
+
+    def to_csv(self, path) -> None:
+        """Write atomically: a complete file or none."""
+        path = Path(path)
+        data = np.column_stack([self.time, self.outputs, self.controls])
+        fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
+                                   suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(self.columns)
+                for row in data:
+                    w.writerow([repr(float(v)) for v in row])
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+
+
+def simulate(params, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,
+             integrator: str = "rk4", inputs=(), output_interval: float | None = None,
+             ) -> SimulationResult:
+    """Time response from trim with inputs added to the trim controls.
+
+    Args:
+        duration: simulated time (s), > 0.
+        inputs: Step / Doublet / Multistep3211 objects.
+        output_interval: spacing of the output points (s); None: every integration step.
+            Inputs change exactly at their times; between changes they are held.
+    """
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be positive, got {duration!r}")
+    sim = Simulator(params, op, azimuth_step_deg, integrator)
+    dt_out = sim.h if output_interval is None else float(output_interval)
+    if not (math.isfinite(dt_out) and dt_out > 0):
+        raise ValueError(f"output interval must be positive, got {output_interval!r}")
+    n_out = int(math.floor(duration / dt_out + 1e-9))
+    grid = [k * dt_out for k in range(n_out + 1)]
+    if duration - grid[-1] > 1e-9 * dt_out:
+        grid.append(duration)
+    changes = sorted({t for inp in inputs for t in inp.change_times() if 0 < t < duration})
+    # (time, is an output point), with changes within 1e-9 s of an output point merged
+    points = [(t, True) for t in grid]
+    for t in changes:
+        k = int(round(t / dt_out))
+        if not (k < len(grid) and abs(grid[k] - t) <= 1e-9):
+            points.append((t, False))
+    points.sort()
+
+    def controls_at(t):
+        c = sim.trim_controls.copy()
+        for inp in inputs:
+            c[C.CONTROLS.index(inp.control)] += inp.value(t)
+        return c
+
+    times, outs, ctrls = [], [], []
+    sim.set_controls(controls_at(0.0))
+    for i, (t, is_output) in enumerate(points):
+        if i > 0:
+            sim.advance(t - points[i - 1][0])
+            sim.time = t
+        sim.set_controls(controls_at(t))
+        if is_output:
+            times.append(t)
+            outs.append(sim.outputs())
+            ctrls.append(sim.controls.copy())
+    return SimulationResult(np.array(times), np.array(outs), np.array(ctrls))

@@ -1,0 +1,218 @@
+"""Trim (section 3.1): Newton-Raphson outer loop on (theta_0, theta_1c, theta_1s,
+theta_tr, Theta, Phi), inner periodic loop of flap (and inflow) at 72 azimuth stations.
+
+For uniform and Drees inflow the mean induced inflow lambda_0 is a seventh unknown,
+with the residual lambda_0 - C_T / (2 sqrt(mu^2 + lambda^2)) on the mean thrust (eq. 2);
+updated Drees and dynamic inflow converge their inflow inside the inner loop.
+
+Flight conditions: level flight at airspeed V = mu Omega R with no sideslip, straight or
+in a steady coordinated turn at turn rate (body rates from the Euler angles).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import conventions as C
+from .dynamics import hub_kinematics
+from .inflow.drees import drees_harmonics
+from .inflow.momentum import momentum_inflow
+from .integrators import periodic_solution
+
+STEPS_PER_REV = 72            # 5 deg azimuth, as in the paper
+INNER_TOLERANCE = 1e-11       # rad (flap) and inflow units, revolution to revolution
+MAX_INNER_REVS = 400
+MAX_ITERATIONS = 40
+#: convergence of the outer loop: accelerations (m/s^2 and rad/s^2) and lambda_0
+TOLERANCE = 1e-7
+TRIM_VARIABLES = ("theta_0", "theta_1c", "theta_1s", "theta_tr", "theta", "phi")
+RESIDUAL_NAMES = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "lambda_0")
+MAX_ANGLE = math.radians(60.0)
+
+
+class TrimError(RuntimeError):
+    """The flight condition could not be trimmed; the message names the residual."""
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Level flight at advance ratio mu (V / Omega R), turn rate in rad/s (+ right)."""
+
+    mu: float = 0.0
+    turn_rate: float = 0.0
+
+    def __post_init__(self):
+        if not math.isfinite(self.mu) or self.mu < 0.0 or self.mu > 0.5:
+            raise ValueError(f"advance ratio mu must be in [0, 0.5], got {self.mu!r}")
+        if not math.isfinite(self.turn_rate) or abs(self.turn_rate) > 1.0:
+            raise ValueError(f"turn rate must be within +-1 rad/s (57 deg/s), "
+                             f"got {self.turn_rate!r} rad/s")
+
+
+@dataclass
+class OperatingPoint:
+    """A trimmed flight condition: controls (rad), attitude (rad) and the full state
+    (body, converged blade flap and inflow at azimuth 0) to start a time response."""
+
+    condition: FlightCondition
+    inflow: str
+    controls: np.ndarray
+    theta: float
+    phi: float
+    x0: np.ndarray
+    residual: float
+    iterations: int
+    aux: dict = field(default_factory=dict)
+    converged: bool = True
+
+    @property
+    def body_state(self) -> np.ndarray:
+        return self.x0[:C.N_BODY].copy()
+
+    def as_dict(self) -> dict:
+        """The CLI's JSON shape (degrees at the edge)."""
+        return {
+            "converged": self.converged,
+            "inflow": self.inflow,
+            "mu": self.condition.mu,
+            "turn_rate_deg_s": math.degrees(self.condition.turn_rate),
+            "controls_deg": {n: math.degrees(v) for n, v in zip(C.CONTROLS, self.controls)},
+            "attitude_deg": {"theta": math.degrees(self.theta), "phi": math.degrees(self.phi)},
+            "residual": self.residual,
+            "iterations": self.iterations,
+            "C_T": self.aux.get("C_T"),
+            "lambda_0": self.aux.get("lambda_0"),
+        }
+
+
+def trim_body_state(mu_speed: float, turn_rate: float, theta: float, phi: float) -> np.ndarray:
+    """Body states of level flight at airspeed mu_speed (m/s) with no sideslip."""
+    a = math.tan(theta) / math.cos(phi)
+    u = mu_speed / math.sqrt(1.0 + a * a)
+    w = u * a
+    st, ct = math.sin(theta), math.cos(theta)
+    sp, cp = math.sin(phi), math.cos(phi)
+    return np.array([u, 0.0, w, -turn_rate * st, turn_rate * sp * ct, turn_rate * cp * ct,
+                     theta, phi])
+
+
+class Trimmer:
+    """Newton-Raphson trim of one model (dynamics kernel + parameters)."""
+
+    def __init__(self, params, inflow_name: str):
+        self.p = params
+        self.inflow_name = inflow_name
+        self.time_invariant = params.inflow in (C.UNIFORM, C.DREES)
+        self.n = 7 if self.time_invariant else 6
+        self.x_rotor = np.zeros(C.N_STATES)
+
+    # -- one evaluation of the residuals -------------------------------------------
+    def set_inflow(self, x: np.ndarray, lam0: float) -> None:
+        """Inflow states of a time-invariant model for a mean induced inflow lam0."""
+        v_hub, omega_h, mu, mu_z, cw, sw = hub_kinematics(x, self.p)
+        x[C.ILAMBDA] = lam0
+        if self.p.inflow == C.DREES:
+            x[C.ILAMBDA + 1], x[C.ILAMBDA + 2] = drees_harmonics(lam0, mu, mu_z, cw, sw)
+        else:
+            x[C.ILAMBDA + 1] = x[C.ILAMBDA + 2] = 0.0
+
+    def state(self, y: np.ndarray, cond: FlightCondition, rotor_from: np.ndarray) -> np.ndarray:
+        x = rotor_from.copy()
+        x[:C.N_BODY] = trim_body_state(cond.mu * self.p.Omega * self.p.R, cond.turn_rate,
+                                       y[4], y[5])
+        x[C.IPSI] = x[C.IXE] = x[C.IYE] = x[C.IZE] = 0.0
+        x[C.IAZIMUTH] = 0.0
+        if self.time_invariant:
+            self.set_inflow(x, y[6])
+        return x
+
+    def residual(self, y, cond, rotor_from):
+        """(residual vector, state with converged rotor, mean aux)."""
+        x = self.state(y, cond, rotor_from)
+        xdot = np.zeros(C.N_STATES)
+        aux = np.zeros(C.N_AUX)
+        revs, err = periodic_solution(x, y[:4], self.p, STEPS_PER_REV, INNER_TOLERANCE,
+                                      MAX_INNER_REVS, xdot, aux)
+        if not err < 1e3 * INNER_TOLERANCE:
+            raise TrimError(f"inner periodic loop did not converge in {revs} revolutions "
+                            f"(revolution-to-revolution difference {err:.3g})")
+        res = np.empty(self.n)
+        res[:6] = xdot[:6]
+        if self.time_invariant:
+            res[6] = y[6] - momentum_inflow(aux[C.A_CT], aux[C.A_MU], aux[C.A_MUZ])
+        return res, x, aux
+
+    # -- Newton-Raphson ---------------------------------------------------------------
+    def initial_guess(self, cond: FlightCondition) -> np.ndarray:
+        p = self.p
+        V = cond.mu * p.Omega * p.R
+        n_load = math.sqrt(1.0 + (V * cond.turn_rate / p.g) ** 2)
+        C_W = p.mass * p.g * n_load / p.norm_force
+        lam = momentum_inflow(C_W, cond.mu, 0.0)
+        sigma = 4 * p.chord / (math.pi * p.R)
+        theta_0 = 6.0 * C_W / (sigma * p.a) + 1.5 * lam
+        phi = math.atan(V * cond.turn_rate / p.g)
+        y = [theta_0, 0.0, 0.0, math.radians(8.0), 0.0, phi]
+        if self.time_invariant:
+            y.append(lam)
+        x = np.zeros(C.N_STATES)
+        x[C.ILAMBDA] = lam
+        self.x_rotor = x
+        return np.array(y)
+
+    def solve(self, cond: FlightCondition) -> "OperatingPoint":
+        y = self.initial_guess(cond)
+        res, x, aux = self.residual(y, cond, self.x_rotor)
+        self.x_rotor = x
+        norm = np.max(np.abs(res))
+        for it in range(1, MAX_ITERATIONS + 1):
+            J = np.empty((self.n, self.n))
+            for j in range(self.n):
+                d = 1e-6 if j == 6 else 1e-5
+                yj = y.copy()
+                yj[j] += d
+                rj, _, _ = self.residual(yj, cond, x)
+                J[:, j] = (rj - res) / d
+            try:
+                dy = np.linalg.solve(J, -res)
+            except np.linalg.LinAlgError:
+                raise TrimError(self._message("the trim Jacobian is singular", res)) from None
+            # damped step: halve until the residual decreases
+            step = 1.0
+            for _ in range(12):
+                y_new = y + step * dy
+                try:
+                    r_new, x_new, aux_new = self.residual(y_new, cond, x)
+                    n_new = np.max(np.abs(r_new))
+                except TrimError:
+                    n_new = np.inf
+                if np.isfinite(n_new) and n_new < norm:
+                    break
+                step *= 0.5
+            else:
+                raise TrimError(self._message(f"trim stalled after {it} iterations", res))
+            y, res, x, aux, norm = y_new, r_new, x_new, aux_new, n_new
+            self.x_rotor = x
+            if np.any(np.abs(y[:6]) > MAX_ANGLE):
+                raise TrimError(self._message(
+                    f"trim ran away after {it} iterations "
+                    f"({self._angles(y)})", res))
+            if norm < TOLERANCE:
+                aux_d = dict(zip(C.AUX_NAMES, map(float, aux)))
+                return OperatingPoint(cond, self.inflow_name, y[:4].copy(), float(y[4]),
+                                      float(y[5]), x.copy(), float(norm), it, aux_d)
+        raise TrimError(self._message(f"trim did not converge in {MAX_ITERATIONS} iterations",
+                                      res))
+
+    @staticmethod
+    def _angles(y):
+        return ", ".join(f"{n} = {math.degrees(v):.1f} deg" for n, v in zip(TRIM_VARIABLES, y))
+
+    @staticmethod
+    def _message(what: str, res: np.ndarray) -> str:
+        i = int(np.argmax(np.abs(res)))
+        unit = "" if i == 6 else (" m/s^2" if i < 3 else " rad/s^2")
+        return f"{what}: largest residual {RESIDUAL_NAMES[i]} = {res[i]:.3g}{unit}"
