@@ -30,7 +30,8 @@ MAX_ITERATIONS = 40
 TOLERANCE = 1e-7
 TRIM_VARIABLES = ("theta_0", "theta_1c", "theta_1s", "theta_tr", "theta", "phi")
 RESIDUAL_NAMES = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "lambda_0")
-MAX_ANGLE = math.radians(60.0)
+#: a trim outside these is a run-away: controls and pitch 60 deg, bank 80 deg
+MAX_ANGLE = np.radians([60.0, 60.0, 60.0, 60.0, 60.0, 80.0])
 
 
 class TrimError(RuntimeError):

@@ -1,0 +1,205 @@
+"""Command line: ``heli-fmu trim | linearize | simulate | reproduce | fmu-run | validate-fmu
+| ssp-run``. Degrees at this edge, SI inside. Bad input gives one line on stderr and
+exit status 2; a model that cannot trim or diverges gives exit status 1."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from . import conventions as C
+from .config import ConfigError
+
+
+class CLIError(Exception):
+    """A one-line user error."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error in one line, exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _inflow(text: str) -> str:
+    try:
+        return C.INFLOW_MODELS[C.inflow_id(text)]
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _nonneg(text: str) -> float:
+    v = float(text)
+    if not math.isfinite(v) or v < 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+    return v
+
+
+def _positive(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
+    if not math.isfinite(v) or v <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return v
+
+
+def _finite(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text}")
+    return v
+
+
+def _flight_args(p: argparse.ArgumentParser, default_inflow: str = "drees") -> None:
+    p.add_argument("--mu", type=_nonneg, default=0.0, help="advance ratio V/(Omega R)")
+    p.add_argument("--inflow", type=_inflow, default=default_inflow,
+                   help="uniform, drees, updated-drees or dynamic")
+    p.add_argument("--turn-rate", type=_finite, default=0.0, metavar="DEG_PER_S",
+                   help="steady coordinated turn rate, deg/s (+ right)")
+    p.add_argument("--helicopter", metavar="FILE", help="helicopter TOML file "
+                   "(default: the paper's, Tables 1-2)")
+
+
+def _model_and_trim(args):
+    from .config import load_helicopter
+    from .model import HelicopterModel
+    from .trim import FlightCondition
+    heli = load_helicopter(args.helicopter)
+    model = HelicopterModel(heli, inflow=args.inflow)
+    try:
+        cond = FlightCondition(mu=args.mu, turn_rate=math.radians(args.turn_rate))
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
+    return model, model.trim(cond)
+
+
+def cmd_trim(args) -> int:
+    model, op = _model_and_trim(args)
+    d = op.as_dict()
+    if args.json:
+        print(json.dumps(d))
+    else:
+        print(f"trim, {d['inflow']} inflow, mu = {d['mu']:g}, turn rate "
+              f"{d['turn_rate_deg_s']:g} deg/s ({op.iterations} iterations, "
+              f"residual {op.residual:.2e})")
+        for k, v in {**d["controls_deg"], **d["attitude_deg"]}.items():
+            print(f"  {k:9s} {v:9.4f} deg")
+    return 0
+
+
+def cmd_linearize(args) -> int:
+    model, op = _model_and_trim(args)
+    try:
+        lin = model.linearize(op, args.perturbation_scale)
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
+    d = lin.as_dict()
+    if args.json:
+        print(json.dumps(d))
+    else:
+        wn, zeta, poles = lin.damp()
+        print(f"linear model about trim ({op.inflow}, mu = {args.mu:g}), perturbation scale "
+              f"{args.perturbation_scale:g}")
+        for pole, w, z in zip(poles, wn, zeta):
+            print(f"  {pole.real:10.4f} {pole.imag:+10.4f}i   wn {w:8.4f} rad/s  zeta {z:7.4f}")
+    return 0
+
+
+def cmd_simulate(args) -> int:
+    from .simulate import parse_step
+    try:
+        steps = [parse_step(s) for s in args.step]
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
+    model, op = _model_and_trim(args)
+    try:
+        run = model.simulate(op, args.duration, args.azimuth_step, args.integrator, steps,
+                             args.output_interval)
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
+    run.to_csv(args.output)
+    print(f"wrote {args.output}: {len(run.time)} rows, {len(run.columns)} columns")
+    return 0
+
+
+def cmd_reproduce(args) -> int:
+    from . import reproduce
+    reproduce.run(args.output, quick=args.quick)
+    print(f"wrote {args.output}/")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = OneLineParser(prog="heli-fmu", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("trim", help="trim a flight condition")
+    _flight_args(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_trim)
+
+    p = sub.add_parser("linearize", help="A, B and eigenvalues about trim")
+    _flight_args(p)
+    p.add_argument("--perturbation-scale", type=_positive, default=0.1,
+                   help="times the baseline 1 m/s, 0.1 rad/s, 0.1 rad (default 0.1)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_linearize)
+
+    p = sub.add_parser("simulate", help="non-linear response from trim, to CSV")
+    _flight_args(p, default_inflow="dynamic")
+    p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
+                   help="step input, e.g. theta_0=1.0@0.5 (repeatable)")
+    p.add_argument("--duration", type=_positive, default=5.0, help="seconds")
+    p.add_argument("--azimuth-step", type=_positive, default=0.5, help="degrees")
+    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4")
+    p.add_argument("--output-interval", type=_positive, default=None,
+                   help="seconds between CSV rows (default: every integration step)")
+    p.add_argument("--output", required=True, help="CSV file")
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("reproduce", help="the paper's tables and figures into results/")
+    p.add_argument("--output", default="results")
+    p.add_argument("--quick", action="store_true", help="short runs (smoke test)")
+    p.set_defaults(func=cmd_reproduce)
+
+    try:
+        from .fmu import harness
+        harness.add_commands(sub)
+    except ImportError:
+        pass
+    return ap
+
+
+def main(argv=None) -> int:
+    from .simulate import SimulationDiverged
+    from .trim import TrimError
+    ap = build_parser()
+    try:
+        args = ap.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        return args.func(args)
+    except (CLIError, ConfigError) as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 2
+    except (TrimError, SimulationDiverged) as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,43 @@
+"""Hover trim against momentum theory and closed-form blade-element theory."""
+
+import math
+
+import pytest
+
+from heli_fmu.config import load_helicopter
+
+
+@pytest.mark.parametrize("inflow", ["uniform", "dynamic", "updated_drees"])
+def test_hover_thrust_and_inflow_agree_with_momentum_theory(get_trim, inflow):
+    op = get_trim(inflow)
+    h = load_helicopter()
+    mr = h.main_rotor
+    norm = h.atmosphere.density * mr.disc_area * mr.tip_speed ** 2
+    C_W = h.body.mass * h.atmosphere.gravity / norm
+    # thrust carries the weight, tilted by the bank and pitch attitude (small vertical
+    # forces of the stabilisers and fuselage are nil in hover)
+    tilt = math.cos(op.phi) * math.cos(op.theta)
+    assert op.aux["C_T"] * tilt == pytest.approx(C_W, rel=0.01)
+    assert op.aux["lambda_0"] == pytest.approx(math.sqrt(op.aux["C_T"] / 2), rel=1e-4)
+
+
+def test_hover_collective_matches_blade_element_momentum_theory(get_trim):
+    """C_T = (sigma a / 2) int_rc^1 (theta(r) r^2 - lambda r) dr for the trimmed collective
+    and inflow; coning and cyclic flap change it by O(beta^2) ~ 0.5 %."""
+    op = get_trim("uniform")
+    mr = load_helicopter().main_rotor
+    rc, rr, tw = mr.root_cutout, mr.pitch_reference_radius, mr.twist
+    th0 = op.controls[0]
+    lam = op.aux["lambda_0"]
+    integral = (th0 - tw * rr) * (1 - rc ** 3) / 3 + tw * (1 - rc ** 4) / 4 \
+        - lam * (1 - rc ** 2) / 2
+    C_T = 0.5 * mr.solidity * mr.lift_slope * integral
+    assert op.aux["C_T"] == pytest.approx(C_T, rel=0.01)
+
+
+def test_untrimmable_condition_names_the_residual():
+    from heli_fmu.model import HelicopterModel
+    from heli_fmu.trim import TrimError
+    heavy = load_helicopter().replace({"body.mass": 60000.0})
+    with pytest.raises(TrimError, match=r"largest residual \w+_dot = "):
+        HelicopterModel(heavy, inflow="drees").trim()

@@ -1,0 +1,44 @@
+"""The compiled kernels and the same source run as plain Python agree to 1e-10."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+SCRIPT = r"""
+import json, numpy as np
+from heli_fmu import conventions as C
+from heli_fmu.config import load_helicopter
+from heli_fmu.dynamics import derivatives, work_arrays
+from heli_fmu.kernel_params import kernel_params
+rng = np.random.default_rng(7)
+out = []
+for m in range(4):
+    p = kernel_params(load_helicopter(), m)
+    for _ in range(3):
+        x = np.zeros(C.N_STATES)
+        x[:8] = rng.normal(scale=[5, 3, 1, .2, .2, .2, .1, .1])
+        x[C.IBETA:C.IBETA + 8] = rng.normal(scale=0.05, size=8)
+        x[C.ILAMBDA:C.ILAMBDA + 3] = [0.05, 0.01, -0.01]
+        x[C.IAZIMUTH] = rng.uniform(0, 6.28)
+        u = np.radians([8.0, 1.0, -2.0, 7.0])
+        xdot, aux, wk = work_arrays()
+        derivatives(x, u, p, bool(m % 2), xdot, aux, wk)
+        out.append(list(xdot) + list(aux))
+print(json.dumps(out))
+"""
+
+
+def _run(no_jit: bool):
+    env = dict(os.environ, HELI_FMU_NO_JIT="1" if no_jit else "0")
+    res = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True,
+                         text=True, check=True)
+    return np.array(json.loads(res.stdout))
+
+
+def test_compiled_and_python_kernels_agree():
+    jit, py = _run(False), _run(True)
+    scale = np.maximum(np.abs(py), 1.0)
+    assert np.max(np.abs(jit - py) / scale) < 1e-10
