@@ -30,7 +30,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -73,7 +72,8 @@ LABELS = {
     "theta": r"$\Theta$", "phi": r"$\Phi$",
     "lambda_0": r"$\lambda_0$", "lambda_1c": r"$\lambda_{1c}$", "lambda_1s": r"$\lambda_{1s}$",
     "beta_1": r"$\beta_1$ (blade 1)", "beta_0": r"$\beta_0$ (collective)",
-    "beta_1c": r"$\beta_{1c}$", "beta_1s": r"$\beta_{1s}$", "beta_d": r"$\beta_d$ (alternating)",
+    "beta_1c": r"$\beta_{1c}$", "beta_1s": r"$\beta_{1s}$",
+    "beta_d": r"$\beta_d$ (alternating)",
 }
 INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
 
@@ -140,10 +140,11 @@ def paper_results() -> dict:
 # --- atomic writes ----------------------------------------------------------------------
 
 def write_atomic(path: Path, write) -> None:
-    """Call write(binary file) on a temporary file beside path, then rename it."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    """Call write(binary file) on a temporary file beside path, then rename it
+    (opened normally, so the file gets the usual permissions from the umask)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        with os.fdopen(fd, "wb") as f:
+        with open(tmp, "wb") as f:
             write(f)
         os.replace(tmp, path)
     except BaseException:
@@ -184,7 +185,7 @@ def display(name: str, values) -> tuple:
 def plot_panels(ctx: Context, name: str, title: str, panels: list, ncols: int = 2) -> None:
     """One figure of panels, each (variable, curves, panel title or None), written as PNG.
 
-    Curves share colours and line styles across panels; the legend sits below the title.
+    Curves share colours and line styles across panels; the legend sits below the panels.
     A panel without curves (every case failed) says so."""
     nrows = math.ceil(len(panels) / ncols)
     fig = Figure(figsize=(5.0 * ncols, 2.3 * nrows + 1.0), layout="constrained")
@@ -213,7 +214,7 @@ def plot_panels(ctx: Context, name: str, title: str, panels: list, ncols: int = 
         ax.xaxis.set_tick_params(labelbottom=True)
     fig.suptitle(title, fontsize=11)
     if handles:
-        fig.legend(list(handles.values()), list(handles.keys()), loc="outside upper center",
+        fig.legend(list(handles.values()), list(handles.keys()), loc="outside lower center",
                    ncols=min(len(handles), 6), fontsize=9)
     write_atomic(ctx.out / name, lambda f: fig.savefig(f, format="png", dpi=110))
     ctx.written(name)
@@ -224,8 +225,10 @@ def body_panels(curves: list) -> list:
 
 
 def grouped_panels(variables, groups: dict) -> list:
-    """Rows of variables, one column per group {column title: curves}."""
-    return [(var, curves, title) for var in variables for title, curves in groups.items()]
+    """Rows of variables, one column per group {column title: curves}; the column titles
+    go on the first row."""
+    return [(var, curves, title if row == 0 else None) for row, var in enumerate(variables)
+            for title, curves in groups.items()]
 
 
 # --- shared case runners ----------------------------------------------------------------
@@ -261,10 +264,11 @@ def max_difference(result, reference, variables) -> dict:
             for v in variables}
 
 
-def timed(summary: dict, key: str, fn, *args) -> None:
+def timed(results: dict, key: str, fn, *args) -> None:
+    """results[key] = fn(*args), with its wall time added."""
     t0 = time.perf_counter()
-    summary[key] = fn(*args)
-    summary[key]["wall_time_s"] = round(time.perf_counter() - t0, 3)
+    results[key] = fn(*args)
+    results[key]["wall_time_s"] = round(time.perf_counter() - t0, 3)
 
 
 # --- Table 3 and Figure 3: perturbation size ----------------------------------------------
@@ -288,8 +292,14 @@ def mode_label(groups: list, k: int) -> str:
     return f"mode {n}" if groups[k][1] == 0.0 else f"modes {n}&{n + 1}"
 
 
-def fmt_mode(re: float, im: float, digits: int = 3) -> str:
-    return f"{re:.{digits}f}" if im == 0.0 else f"{re:.{digits}f}±{abs(im):.{digits}f}i"
+def fmt_mode(re: float, im: float, digits: int = 3, im_digits: int | None = None) -> str:
+    im_digits = digits if im_digits is None else im_digits
+    return f"{re:.{digits}f}" if im == 0.0 else f"{re:.{digits}f}±{abs(im):.{im_digits}f}i"
+
+
+def fmt_paper_mode(re: float, im: float) -> str:
+    """As printed in Table 3: real modes to 0.01, oscillatory re to 0.001, im to 0.01."""
+    return fmt_mode(re, im, 2) if im == 0.0 else fmt_mode(re, im, 3, 2)
 
 
 def study_table3(ctx: Context, paper: dict) -> dict:
@@ -319,8 +329,11 @@ def study_table3(ctx: Context, paper: dict) -> dict:
             csv_rows.append([scale, mode_label(theirs, k), o[0], o[1], re, im,
                              None if o[0] is None else o[0] - re,
                              None if o[1] is None else o[1] - im])
-        md_rows.append([f"{scale:g} x baseline", "ours"] + [fmt_mode(*g, 2) for g in ours])
-        md_rows.append(["", "paper"] + [fmt_mode(*g, 3 if g[1] else 2) for g in theirs])
+        ours_cells = [fmt_mode(*g) for g in ours]
+        if not same_shape:      # a different set of modes: list them in one cell
+            ours_cells = [", ".join(ours_cells) or "failed"] + [""] * (len(theirs) - 1)
+        md_rows.append([f"{scale:g} x baseline", "ours"] + ours_cells)
+        md_rows.append(["", "paper"] + [fmt_paper_mode(*g) for g in theirs])
         if lin is not None:
             resp = lin.step_response("theta_0", math.radians(STEP_DEG), t, STEP_TIME)
             curves.append(Curve(f"{scale:g} x baseline",
@@ -360,7 +373,8 @@ def study_table4(ctx: Context, paper: dict) -> dict:
         models[inflow] = rows
     write_csv(ctx, "table4.csv", ["inflow", "variable", "ours_deg", "paper_deg", "diff_deg"],
               csv_rows)
-    header = ["variable"] + [f"{m} {s}" for m in C.INFLOW_MODELS for s in ("ours", "paper", "Δ")]
+    header = ["variable"] + [f"{m} {s}" for m in C.INFLOW_MODELS
+                             for s in ("ours", "paper", "Δ")]
 
     def cell(v):
         return "failed" if v is None else f"{v:.3f}"
@@ -480,7 +494,8 @@ def study_lateral_cyclic(ctx: Context, paper: dict) -> dict:
 
 def study_longitudinal_cyclic(ctx: Context, paper: dict) -> dict:
     return study_cyclic(ctx, "theta_1s", "fig12_longitudinal_cyclic.png",
-                        "Fig. 12: 1° longitudinal cyclic (θ1s) step, updated Drees vs dynamic")
+                        "Fig. 12: 1° longitudinal cyclic (θ1s) step, "
+                        "updated Drees vs dynamic")
 
 
 # --- Figures 13-14: recovery from steady turns ---------------------------------------------

@@ -1,0 +1,64 @@
+"""Smoke test of `heli_fmu.reproduce.run(quick=True)`: every table and figure is written,
+the summary parses and holds the Table 3 and Table 4 comparisons."""
+
+import csv
+import json
+
+import pytest
+
+from heli_fmu.conventions import INFLOW_MODELS
+from heli_fmu.reproduce import run
+
+TABLES = ["table3.csv", "table3.md", "table4.csv", "table4.md"]
+FIGURES = ["fig03_perturbation_size.png", "fig04_timestep_euler.png",
+           "fig04_timestep_rk4.png", "fig05_timestep_inflow.png",
+           "fig09_inflow_models.png", "fig10_inflow_states.png",
+           "fig11_lateral_cyclic.png", "fig12_longitudinal_cyclic.png",
+           "fig13_left_turn_recovery.png", "fig14_right_turn_recovery.png"]
+TABLE4_ROWS = ["theta_0", "theta_1c", "theta_1s", "theta_tr", "theta", "phi"]
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
+    return out, run(out, quick=True)
+
+
+def test_tables_and_figures_are_written(quick_run):
+    out, _ = quick_run
+    for name in TABLES + FIGURES:
+        path = out / name
+        assert path.is_file() and path.stat().st_size > 0, name
+    for name in FIGURES:
+        assert (out / name).read_bytes()[:8] == PNG_MAGIC, name
+    assert not list(out.glob(".*.tmp")), "temporary files left behind"
+
+
+def test_summary_parses_and_has_table4_for_the_four_inflow_models(quick_run):
+    out, returned = quick_run
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["quick"] is True
+    models = summary["table4"]["models"]
+    assert set(models) == set(INFLOW_MODELS)
+    for inflow in INFLOW_MODELS:
+        assert list(models[inflow]) == TABLE4_ROWS, inflow
+        for row in models[inflow].values():
+            assert row["ours_deg"] is not None and row["paper_deg"] is not None
+            assert abs(row["ours_deg"] - row["paper_deg"] - row["diff_deg"]) < 1e-9
+    assert summary["table4"]["max_abs_diff_deg"] >= 0.0
+    assert set(summary["wall_time_s"]) >= {"table3_fig03", "table4", "total"}
+    assert isinstance(summary["failures"], list)
+    assert summary["table4"] == returned["table4"]
+
+
+def test_table_csv_files_have_one_row_per_entry(quick_run):
+    out, summary = quick_run
+    with open(out / "table4.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(INFLOW_MODELS) * len(TABLE4_ROWS)
+    with open(out / "table3.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    scales = summary["settings"]["perturbation_scales"]
+    assert len(rows) == 6 * len(scales)           # 4 real modes + 2 oscillatory pairs
+    assert {float(r["scale"]) for r in rows} == set(scales)
