@@ -1,0 +1,244 @@
+"""Benchmark: accuracy against azimuth step, real-time factors native and through the FMU,
+FMU start-up, trim and linearisation times. Prints a table and writes JSON.
+
+    python -m heli_fmu.bench [--fmu dist/Helicopter.fmu] [--output bench.json] [--quick]
+
+A benchmark, not a test: it measures this machine as it is (medians of repeats), and no
+test asserts a wall-clock time. The case is the paper's hover 1 deg collective step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import conventions as C
+from .model import HelicopterModel
+from .simulate import SimulationDiverged, Step
+
+BODY = ("u", "v", "w", "p", "q", "r", "theta", "phi")
+CANDIDATE_STEPS_DEG = (20.0, 15.0, 12.0, 10.0, 7.5, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0, 0.5, 0.25, 0.2)
+REFERENCE_STEP_DEG = 0.1
+PAPER_STEP_DEG = 0.5
+COMM_STEP = 0.01
+STEP_INPUT = ("theta_0", math.radians(1.0), 0.5)
+
+
+def _median_time(fn, repeats):
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _collective_step(model, op, duration, step_deg, integrator):
+    return model.simulate(op, duration, step_deg, integrator, [Step(*STEP_INPUT)],
+                          output_interval=COMM_STEP)
+
+
+def accuracy(duration=5.0, candidates=CANDIDATE_STEPS_DEG, integrators=C.INTEGRATORS):
+    """Coarsest azimuth step within 1 % of each body state's peak excursion of a 0.1 deg
+    reference run with the same integrator (dynamic inflow, hover collective step).
+
+    Every run keeps its own step (outputs at each integration step, the input exactly at
+    its time); the reference is interpolated to each run's times."""
+    model = HelicopterModel(inflow="dynamic")
+    op = model.trim()
+    inputs = [Step(*STEP_INPUT)]
+    out = {}
+    for integrator in integrators:
+        ref = model.simulate(op, duration, REFERENCE_STEP_DEG, integrator, inputs)
+        excursion = {n: np.max(np.abs(ref[n] - ref[n][0])) for n in BODY}
+        errors = {}
+        coarsest = None
+        for step in candidates:
+            try:
+                run = model.simulate(op, duration, step, integrator, inputs)
+                err = max(np.max(np.abs(run[n] - np.interp(run.time, ref.time, ref[n])))
+                          / excursion[n] for n in BODY)
+            except SimulationDiverged:
+                err = math.inf
+            errors[step] = err
+            if err <= 0.01 and coarsest is None:
+                coarsest = step
+        out[integrator] = {"coarsest_accurate_step_deg": coarsest,
+                           "worst_relative_error_by_step": {str(k): v for k, v in errors.items()}}
+    return out
+
+
+def native_rtf(step_deg, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
+    out = {}
+    for inflow in inflows:
+        model = HelicopterModel(inflow=inflow)
+        op = model.trim()
+        _collective_step(model, op, 0.05, step_deg, "rk4")      # compile outside the timing
+        t = _median_time(lambda: _collective_step(model, op, duration, step_deg, "rk4"),
+                         repeats)
+        out[inflow] = {"wall_s": t, "real_time_factor": duration / t}
+    return out
+
+
+_FMU_WORKER = r"""
+import json, math, os, sys, time
+import numpy as np
+from fmpy import simulate_fmu
+fmu, inflow, step_deg, duration, repeats = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5])
+inp = np.array([(0.0, 0.0), (0.5, 0.0), (0.5, math.radians(1.0)), (duration, math.radians(1.0))],
+               dtype=[("time", float), ("theta_0", float)])
+sv = {"inflow_model": inflow, "azimuth_step": math.radians(step_deg)}
+from fmpy import extract
+unzip = extract(fmu)
+def run(d):
+    return simulate_fmu(unzip, stop_time=d, output_interval=%(comm)r, start_values=sv, input=inp,
+                        output=["u", "w", "q"])
+run(0.05)
+times = []
+for _ in range(repeats):
+    t0 = time.perf_counter(); r = run(duration); times.append(time.perf_counter() - t0)
+    assert abs(r["time"][-1] - duration) < 1e-6, "FMU run stopped early"
+print(json.dumps(sorted(times)[len(times) // 2]))
+sys.stdout.flush(); os._exit(0)
+""" % {"comm": COMM_STEP}
+
+_STARTUP_WORKER = r"""
+import json, os, sys, time
+t0 = time.perf_counter()
+from fmpy import extract
+from fmpy.fmi2 import FMU2Slave
+from fmpy import read_model_description
+fmu = sys.argv[1]
+unzip = extract(fmu)
+md = read_model_description(unzip)
+s = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
+              instanceName="bench")
+s.instantiate()
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.exitInitializationMode()
+t1 = time.perf_counter()
+print(json.dumps(t1 - t0))
+sys.stdout.flush(); os._exit(0)
+"""
+
+
+def _worker(code, *args, env=None):
+    res = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True,
+                         text=True, env=env, timeout=900)
+    if res.returncode != 0:
+        raise RuntimeError(f"benchmark worker failed: {res.stderr.strip().splitlines()[-1:]}")
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def fmu_rtf(fmu, step_deg, native, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
+    out = {}
+    for inflow in inflows:
+        t = _worker(_FMU_WORKER, fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
+                    repeats)
+        out[inflow] = {"wall_s": t, "real_time_factor": duration / t,
+                       "ratio_fmu_to_native": t / native[inflow]["wall_s"]}
+    return out
+
+
+def fmu_startup(fmu, later_runs=3):
+    """Fresh-process instantiate + initialise (trim): with an empty compile cache (first
+    run on a machine), then with the cache it left (later runs)."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, HELI_FMU_CACHE_DIR=cache)
+        first = _worker(_STARTUP_WORKER, fmu, env=env)
+        later = [_worker(_STARTUP_WORKER, fmu, env=env) for _ in range(later_runs)]
+    return {"first_run_s": first, "later_runs_median_s": statistics.median(later),
+            "later_runs_s": later}
+
+
+def trim_and_linearize(repeats=5):
+    model = HelicopterModel(inflow="dynamic")
+    model.trim()
+    op = model.trim()
+    t_trim = _median_time(lambda: model.trim(), repeats)
+    t_lin = _median_time(lambda: model.linearize(op, 0.1), repeats)
+    return {"trim_s": t_trim, "linearize_s": t_lin, "inflow": "dynamic", "mu": 0.0}
+
+
+def run(fmu=None, quick=False) -> dict:
+    dur_acc, dur_rtf, rep = (1.0, 1.0, 1) if quick else (5.0, 10.0, 3)
+    cands = (10.0, 5.0, 1.0) if quick else CANDIDATE_STEPS_DEG
+    result = {"machine": {"platform": platform.platform(), "processor": platform.processor(),
+                          "cpus": os.cpu_count(), "python": platform.python_version()},
+              "case": "hover, 1 deg collective step at 0.5 s, output every 0.01 s"}
+    result["accuracy"] = accuracy(dur_acc, cands)
+    coarse = result["accuracy"]["rk4"]["coarsest_accurate_step_deg"] or PAPER_STEP_DEG
+    inflows = ("dynamic",) if quick else C.INFLOW_MODELS
+    result["native"] = {}
+    for label, step in (("coarsest", coarse), ("paper_0.5deg", PAPER_STEP_DEG)):
+        result["native"][label] = {"azimuth_step_deg": step,
+                                   **native_rtf(step, dur_rtf, rep, inflows)}
+    result["trim_and_linearize"] = trim_and_linearize(1 if quick else 5)
+    if fmu is not None:
+        result["fmu"] = {}
+        for label, step in (("coarsest", coarse), ("paper_0.5deg", PAPER_STEP_DEG)):
+            native = {k: v for k, v in result["native"][label].items() if k in inflows}
+            result["fmu"][label] = {"azimuth_step_deg": step,
+                                    **fmu_rtf(fmu, step, native, dur_rtf, rep, inflows)}
+        result["fmu_startup"] = fmu_startup(fmu, 1 if quick else 3)
+    return result
+
+
+def format_table(r: dict) -> str:
+    lines = [f"machine: {r['machine']['platform']}, {r['machine']['cpus']} cpus, "
+             f"Python {r['machine']['python']}", f"case: {r['case']}", ""]
+    for integ, a in r["accuracy"].items():
+        lines.append(f"accuracy {integ:5s}: coarsest azimuth step within 1 % of the 0.1 deg "
+                     f"reference: {a['coarsest_accurate_step_deg']} deg")
+    lines.append("")
+    lines.append(f"{'run':28s} {'inflow':14s} {'step deg':>8s} {'wall s':>8s} {'x real time':>11s}"
+                 f" {'FMU/native':>10s}")
+    for where in ("native", "fmu"):
+        for label, block in r.get(where, {}).items():
+            step = block["azimuth_step_deg"]
+            for inflow, v in block.items():
+                if inflow == "azimuth_step_deg":
+                    continue
+                ratio = f"{v['ratio_fmu_to_native']:10.2f}" if "ratio_fmu_to_native" in v else ""
+                lines.append(f"{where + ' ' + label:28s} {inflow:14s} {step:8.2f} "
+                             f"{v['wall_s']:8.3f} {v['real_time_factor']:11.1f} {ratio}")
+    t = r["trim_and_linearize"]
+    lines += ["", f"one trim: {t['trim_s']:.3f} s   one linearisation: {t['linearize_s']:.3f} s "
+              f"({t['inflow']}, hover)"]
+    if "fmu_startup" in r:
+        s = r["fmu_startup"]
+        lines.append(f"FMU instantiate + trim, fresh process: first run {s['first_run_s']:.2f} s "
+                     f"(empty compile cache), later runs {s['later_runs_median_s']:.2f} s")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m heli_fmu.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--fmu", help="FMU to benchmark too (e.g. dist/Helicopter.fmu)")
+    ap.add_argument("--output", default="bench.json", help="JSON file (default bench.json)")
+    ap.add_argument("--quick", action="store_true", help="tiny case, to check the benchmark runs")
+    args = ap.parse_args(argv)
+    if args.fmu and not Path(args.fmu).is_file():
+        print(f"bench: error: no FMU at {args.fmu} (run python build_fmu.py)", file=sys.stderr)
+        return 2
+    r = run(args.fmu, args.quick)
+    Path(args.output).write_text(json.dumps(r, indent=2))
+    print(format_table(r))
+    print(f"\nwrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
