@@ -10,10 +10,12 @@ from heli_fmu.simulate import Step
 BODY = ["u", "v", "w", "p", "q", "r", "theta", "phi"]
 
 
-@pytest.mark.parametrize("inflow,mu", [("drees", 0.0), ("dynamic", 0.0), ("updated_drees", 0.1),
-                                       ("uniform", 0.05)])
-def test_trim_is_held_for_two_seconds(get_model, get_trim, inflow, mu):
-    op = get_trim(inflow, mu)
+@pytest.mark.parametrize("inflow,mu,turn_deg_s", [
+    ("drees", 0.0, 0.0), ("dynamic", 0.0, 0.0), ("updated_drees", 0.1, 0.0),
+    ("uniform", 0.05, 0.0), ("dynamic", 0.3, 0.0), ("dynamic", 0.2, 23.4),
+    ("updated_drees", 0.2, -23.4)])
+def test_trim_is_held_for_two_seconds(get_model, get_trim, inflow, mu, turn_deg_s):
+    op = get_trim(inflow, mu, math.radians(turn_deg_s))
     run = get_model(inflow).simulate(op, 2.0, azimuth_step_deg=0.5, integrator="rk4")
     for name in ["u", "v", "w"]:
         assert np.max(np.abs(run[name] - run[name][0])) < 0.05, name
