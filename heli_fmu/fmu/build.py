@@ -1,0 +1,145 @@
+"""Build dist/Helicopter.fmu (FMI 2.0 co-simulation, pythonfmu) and dist/osp/Helicopter.fmu,
+then ControlInputs.fmu and the SSP archives (heli_fmu/ssp/build.py).
+
+    python build_fmu.py [--output-dir DIR] [--no-warm] [--no-ssp]
+
+Steps:
+
+1. stage a clean copy of the ``heli_fmu`` package (no __pycache__, numba cache files,
+   tests or results), ``requirements.txt`` (numpy, scipy, numba: the installed versions as
+   lower bounds) and ``heli_fmu_bundle.json`` (content hash of the staged package, which
+   names the per-user cache directory the FMU copies itself to, see
+   helicopter_fmu_slave.py);
+2. ``pythonfmu`` builds the FMU from ``helicopter_fmu_slave.py`` (class ``Helicopter``)
+   with get/set and serialize FMU state;
+3. the model description is post-processed (model_description.py): the main FMU gets
+   units, the ``InflowModel``/``Integrator`` enumerations, min/max, exact start values and
+   ``<InitialUnknowns>``; the OSP variant (same binary and resources, plain Integer
+   ``inflow_model``/``integrator``, its own GUID) goes to ``osp/Helicopter.fmu``;
+4. the built FMU runs once in a fresh process (instantiate, initialise, a few steps per
+   integrator) so numba's on-disk cache of the bundled copy is warm;
+5. both FMUs are validated as ``fmpy validate`` does; any problem fails the build.
+
+Run this in its own process: the pythonfmu builder imports the slave script, and an FMU
+loaded later in the same process would reuse those modules.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import importlib.metadata
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]          # .../heli_fmu
+SCRIPT = Path(__file__).resolve().parent / "helicopter_fmu_slave.py"
+WORKER = Path(__file__).resolve().parent / "fmu_worker.py"
+MODEL_NAME = "Helicopter"
+REQUIREMENTS = ("numpy", "scipy", "numba")
+_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", "*.nbi", "*.nbc", "tests",
+                                 "results", "*.egg-info", ".*")
+
+
+class BuildError(RuntimeError):
+    """The FMU could not be built or does not validate."""
+
+
+def requirements_txt() -> str:
+    lines = [f"{name}>={importlib.metadata.version(name)}" for name in REQUIREMENTS]
+    return "# install with: pip install -r requirements.txt (Python 3.11)\n" + \
+        "\n".join(lines) + "\n"
+
+
+def content_hash(package: Path) -> str:
+    """sha256 of the package's relative paths and bytes (first 16 hex digits)."""
+    h = hashlib.sha256()
+    for f in sorted(p for p in package.rglob("*") if p.is_file()):
+        h.update(f.relative_to(package).as_posix().encode() + b"\0")
+        h.update(f.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def stage(dest: Path) -> dict:
+    """Copy the package and write requirements.txt and heli_fmu_bundle.json into dest."""
+    from .. import __version__
+    pkg = dest / "heli_fmu"
+    shutil.copytree(PACKAGE_DIR, pkg, ignore=_IGNORE)
+    (dest / "requirements.txt").write_text(requirements_txt())
+    info = {"hash": content_hash(pkg), "version": __version__,
+            "python": f"{sys.version_info.major}.{sys.version_info.minor}"}
+    (dest / "heli_fmu_bundle.json").write_text(json.dumps(info, indent=1) + "\n")
+    return info
+
+
+def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True,
+          echo=print) -> tuple[Path, Path]:
+    """Build, post-process, warm and validate; returns (main FMU, OSP FMU)."""
+    from pythonfmu.builder import FmuBuilder
+
+    from .model_description import postprocess_fmu
+
+    out = Path(output_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    main_fmu = out / f"{MODEL_NAME}.fmu"
+    osp_fmu = out / "osp" / f"{MODEL_NAME}.fmu"
+    with tempfile.TemporaryDirectory(prefix="heli_fmu_build_") as tmp:
+        tmp = Path(tmp)
+        staging = tmp / "staging"
+        staging.mkdir()
+        info = stage(staging)
+        raw = FmuBuilder.build_FMU(
+            SCRIPT, dest=tmp / f"{MODEL_NAME}.fmu",
+            project_files=[staging / "heli_fmu", staging / "requirements.txt",
+                           staging / "heli_fmu_bundle.json"],
+            canGetAndSetFMUstate=True, canSerializeFMUstate=True)
+        postprocess_fmu(raw, main_fmu)
+        postprocess_fmu(raw, osp_fmu, osp=True, new_guid=True)
+    echo(f"built {main_fmu} and {osp_fmu} (heli_fmu {info['version']}, bundle {info['hash']})")
+    if warm:
+        warm_cache(main_fmu)
+        echo("warmed the numba cache of the bundled heli_fmu")
+    if check:
+        for fmu in (main_fmu, osp_fmu):
+            problems = validate(fmu)
+            if problems:
+                raise BuildError(f"{fmu}: {len(problems)} problem(s): " + "; ".join(problems))
+            echo(f"{fmu}: no problems")
+    return main_fmu, osp_fmu
+
+
+def warm_cache(fmu: Path, timeout: float = 600.0) -> None:
+    """Run the FMU once in a fresh process (its bundled heli_fmu, not this one)."""
+    p = subprocess.run([sys.executable, str(WORKER), "warm", str(fmu)], capture_output=True,
+                       text=True, timeout=timeout)
+    if p.returncode != 0:
+        raise BuildError(f"running the built FMU failed: {p.stderr.strip()[-2000:]}")
+
+
+def validate(fmu: Path) -> list[str]:
+    """What ``fmpy validate FMU`` reports (schema, names, model structure, units)."""
+    from fmpy.validation import validate_fmu
+    return validate_fmu(str(fmu))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="build_fmu.py", description=__doc__.splitlines()[0])
+    ap.add_argument("--output-dir", default="dist", help="default: dist")
+    ap.add_argument("--no-warm", action="store_true",
+                    help="do not run the FMU once to compile its numba kernels")
+    ap.add_argument("--no-ssp", action="store_true",
+                    help="do not build ControlInputs.fmu and the SSP archives")
+    args = ap.parse_args(argv)
+    from ..ssp.build import SSPBuildError, build_ssp
+    try:
+        build(args.output_dir, warm=not args.no_warm)
+        if not args.no_ssp:
+            build_ssp(Path(args.output_dir))
+    except (BuildError, SSPBuildError) as exc:
+        print(f"build_fmu.py: error: {exc}", file=sys.stderr)
+        return 1
+    return 0

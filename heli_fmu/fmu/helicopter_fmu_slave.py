@@ -1,0 +1,101 @@
+"""pythonfmu script of Helicopter.fmu: model class ``Helicopter`` (-> ``Helicopter.fmu``).
+
+The module name is unique on purpose: FMUs loaded into one Python host share its module
+cache. pythonfmu puts the FMU's ``resources/`` first on ``sys.path`` and imports this file
+at fmi2Instantiate (its C++ loader runs the module code twice; everything here is
+idempotent).
+
+Where ``heli_fmu`` comes from:
+
+* already imported in this process (a Python host that also runs the native model, or
+  the build): that copy is used;
+* else the copy bundled in ``resources/heli_fmu`` is copied once to a stable per-user
+  directory ``$HELI_FMU_CACHE_DIR`` or ``${XDG_CACHE_HOME:-~/.cache}/heli-fmu/<hash>/``
+  (``<hash>``: content hash computed at build time, in ``resources/heli_fmu_bundle.json``),
+  with a fixed mtime on every file, and imported from there. numba's on-disk cache keys
+  on source path and mtime, and hosts extract the FMU to a new temporary directory each
+  time, so this is what lets the compiled kernels be reused between runs;
+* if that directory cannot be written, the resources copy is imported directly (the
+  kernels then compile again in every new extraction directory).
+"""
+
+import json
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+FIXED_MTIME = 946684800  # 2000-01-01T00:00:00Z: the same stamp for every cached copy
+
+
+def _cache_root() -> Path:
+    env = os.environ.get("HELI_FMU_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "heli-fmu"
+
+
+def _install_copy(resources: Path, digest: str) -> Path:
+    """<cache>/<digest>, containing heli_fmu/; created atomically (temp dir + rename)."""
+    root = _cache_root()
+    target = root / digest
+    if (target / "heli_fmu" / "__init__.py").is_file():
+        return target
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{digest}-", dir=root))
+    try:
+        shutil.copytree(resources / "heli_fmu", tmp / "heli_fmu",
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        for dirpath, _, files in os.walk(tmp):
+            for f in files:
+                os.utime(os.path.join(dirpath, f), (FIXED_MTIME, FIXED_MTIME))
+        try:
+            os.rename(tmp, target)
+        except OSError:
+            if not (target / "heli_fmu" / "__init__.py").is_file():
+                raise
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    return target
+
+
+def _locate_heli_fmu() -> str:
+    """Make ``import heli_fmu`` find the right copy; returns a line saying which."""
+    if "heli_fmu" in sys.modules:
+        return f"heli_fmu: using the copy already imported in this process " \
+               f"({os.path.dirname(sys.modules['heli_fmu'].__file__)})"
+    resources = Path(__file__).resolve().parent
+    try:
+        digest = json.loads((resources / "heli_fmu_bundle.json").read_text())["hash"]
+        where = str(_install_copy(resources, digest))
+        origin = f"heli_fmu: using the per-user cached copy {where}"
+    except (OSError, ValueError, KeyError) as exc:
+        where = str(resources)
+        origin = (f"heli_fmu: using the FMU resources copy {where} (per-user cache not "
+                  f"usable: {exc})")
+    if where in sys.path:
+        sys.path.remove(where)
+    sys.path.insert(0, where)
+    return origin
+
+
+if globals() is not locals():
+    # pythonfmu 0.7.0's loader (findClass, at every fmi2Instantiate) re-executes this file
+    # with globals = this module's __dict__ (a borrowed reference) and a fresh locals
+    # dict, then Py_DECREFs the borrowed __dict__. Without compensation the module dict
+    # is freed after a few instances and the host crashes (seen: the 5th instance in one
+    # process). Hand it back the reference it takes away, once per re-execution.
+    globals().setdefault("_LOADER_REFERENCES", []).append(globals())
+
+_ORIGIN = _locate_heli_fmu()
+
+from heli_fmu.fmu.slave import HelicopterAdapter  # noqa: E402
+
+
+class Helicopter(HelicopterAdapter):
+    """The FMU model class (modelName and modelIdentifier ``Helicopter``)."""
+
+    package_origin = _ORIGIN

@@ -1,0 +1,246 @@
+"""The one list of FMU variables.
+
+Everything that names an FMU variable reads it from here: the slave's registration
+(value references follow the order of ``VARIABLES``), the model-description
+post-processing (units, displayUnit, min/max, enumerations, start values), the variable
+table of docs/fmu.md and the SSP files.
+
+SI units and radians throughout; ``display_unit`` is what a tool shows (deg, deg/s).
+Helicopter parameters keep their dotted names from ``heli_fmu.config.PARAMETER_INFO``
+(``main_rotor.radius``, ``body.mass``) and start at the paper's values (Tables 1-2).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .. import conventions as C
+from ..config import PARAMETER_INFO, load_helicopter
+
+INPUT, OUTPUT, PARAMETER, CALCULATED = "input", "output", "parameter", "calculatedParameter"
+REAL, INTEGER, BOOLEAN, ENUMERATION = "Real", "Integer", "Boolean", "Enumeration"
+
+#: FMI enumeration types: (item name, value, description). Item values are 1-based;
+#: item k is ``conventions.INFLOW_MODELS[k - 1]`` / ``conventions.INTEGRATORS[k - 1]``.
+ENUMERATIONS: dict[str, list[tuple[str, int, str]]] = {
+    "InflowModel": [
+        ("uniform", 1, "uniform momentum inflow, held at its trim value"),
+        ("drees", 2, "Drees linear inflow, held at its trim value"),
+        ("updated_drees", 3, "Drees inflow updated from the instantaneous thrust"),
+        ("dynamic", 4, "Pitt-Peters dynamic inflow (three states)"),
+    ],
+    "Integrator": [
+        ("euler", 1, "explicit Euler"),
+        ("rk4", 2, "classical fourth-order Runge-Kutta"),
+    ],
+}
+ENUM_NAMES = {"InflowModel": C.INFLOW_MODELS, "Integrator": C.INTEGRATORS}
+assert all(tuple(i[0] for i in ENUMERATIONS[t]) == ENUM_NAMES[t] for t in ENUMERATIONS)
+
+#: unit definitions: base-unit exponents and display units (factor: display = factor * SI)
+UNITS: dict[str, dict[str, Any]] = {
+    "rad": {"base": {"rad": 1}, "display": {"deg": 180.0 / math.pi}},
+    "rad/s": {"base": {"rad": 1, "s": -1}, "display": {"deg/s": 180.0 / math.pi}},
+    "1/rad": {"base": {"rad": -1}},
+    "m": {"base": {"m": 1}},
+    "m2": {"base": {"m": 2}},
+    "m/s": {"base": {"m": 1, "s": -1}},
+    "m/s2": {"base": {"m": 1, "s": -2}},
+    "kg": {"base": {"kg": 1}},
+    "kg/m3": {"base": {"kg": 1, "m": -3}},
+    "kg.m2": {"base": {"kg": 1, "m": 2}},
+}
+DISPLAY = {"rad": "deg", "rad/s": "deg/s"}
+
+DEFAULT_STEP_SIZE = 0.01          # s, DefaultExperiment stepSize
+DEFAULT_STOP_TIME = 10.0          # s
+MAX_CONTROL = math.radians(60.0)  # rad, the range declared for the control inputs
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One FMU variable. ``start`` is in SI (rad); ``unit`` None means dimensionless."""
+
+    name: str
+    causality: str
+    type: str
+    description: str
+    start: Any = None
+    unit: str | None = None
+    min: float | int | None = None
+    max: float | int | None = None
+    declared_type: str | None = None      # the enumeration type of an Enumeration
+
+    @property
+    def display_unit(self) -> str | None:
+        return DISPLAY.get(self.unit)
+
+    @property
+    def variability(self) -> str:
+        return "continuous" if self.causality in (INPUT, OUTPUT) else "fixed"
+
+    @property
+    def initial(self) -> str | None:
+        """None: FMI's default (exact for inputs and parameters, calculated for outputs)."""
+        return "calculated" if self.causality == CALCULATED else None
+
+    @property
+    def python_type(self) -> type:
+        return {REAL: float, INTEGER: int, ENUMERATION: int, BOOLEAN: bool}[self.type]
+
+
+_OUTPUT_DESCRIPTIONS = {
+    "u": "body-axis velocity, x (forward)", "v": "body-axis velocity, y (right)",
+    "w": "body-axis velocity, z (down)", "p": "roll rate", "q": "pitch rate",
+    "r": "yaw rate", "theta": "Euler pitch attitude", "phi": "Euler roll attitude",
+    "psi": "heading (Euler yaw)", "x_e": "earth-axes position, north",
+    "y_e": "earth-axes position, east", "z_e": "earth-axes position, down",
+    "lambda_0": "mean induced inflow (by tip speed)",
+    "lambda_1c": "longitudinal induced inflow harmonic",
+    "lambda_1s": "lateral induced inflow harmonic",
+    "beta_0": "multi-blade coning", "beta_1c": "multi-blade longitudinal flap",
+    "beta_1s": "multi-blade lateral flap", "beta_d": "multi-blade differential flap",
+    **{f"beta_{k}": f"flap angle of blade {k}" for k in range(1, C.N_BLADES + 1)},
+    "C_T": "main-rotor thrust coefficient",
+}
+_CONTROL_DESCRIPTIONS = {
+    "theta_0": "main-rotor collective pitch (at the pitch reference radius)",
+    "theta_1c": "main-rotor lateral cyclic pitch",
+    "theta_1s": "main-rotor longitudinal cyclic pitch",
+    "theta_tr": "tail-rotor collective pitch",
+}
+_OFFSET_NOTE = "; an offset from trim_{0} if inputs_are_offsets, else the absolute angle"
+
+#: outputs that depend directly on the inputs (the others are functions of the state)
+DIRECT_FEEDTHROUGH = ("lambda_0", "lambda_1c", "lambda_1s", "C_T")
+
+#: calculated parameter -> (trim variable, description)
+TRIM_OUTPUTS = {
+    "trim_theta_0": "trim collective pitch", "trim_theta_1c": "trim lateral cyclic",
+    "trim_theta_1s": "trim longitudinal cyclic", "trim_theta_tr": "trim tail-rotor collective",
+    "trim_theta": "trim pitch attitude", "trim_phi": "trim roll attitude",
+}
+
+
+def _unit(u: str) -> str | None:
+    return None if u == "1" else u
+
+
+def _helicopter_parameters() -> list[Variable]:
+    paper = load_helicopter().parameters()
+    out = []
+    for name, info in PARAMETER_INFO.items():
+        is_int = info["type"] in ("int", int)
+        lo, hi = info["min"], info["max"]
+        desc = info["description"]
+        if lo is not None and info["exclusive_min"]:
+            desc += f" (> {lo:g})"
+            if is_int:
+                lo = int(lo) + 1
+        if name == "main_rotor.blades":
+            lo = hi = 4                       # config.validate: 4 blades only
+        if name == "main_rotor.rotation":
+            lo, hi = -1, 1
+            desc += " (0 is not allowed)"
+        out.append(Variable(name, PARAMETER, INTEGER if is_int else REAL, desc,
+                            start=int(paper[name]) if is_int else float(paper[name]),
+                            unit=_unit(info["unit"]),
+                            min=None if lo is None else (int(lo) if is_int else float(lo)),
+                            max=None if hi is None else (int(hi) if is_int else float(hi))))
+    return out
+
+
+def _variables() -> tuple[Variable, ...]:
+    v: list[Variable] = []
+    for name in C.CONTROLS:
+        v.append(Variable(name, INPUT, REAL, _CONTROL_DESCRIPTIONS[name] + _OFFSET_NOTE.format(name),
+                          start=0.0, unit="rad", min=-MAX_CONTROL, max=MAX_CONTROL))
+    for name in C.OUTPUT_NAMES:
+        v.append(Variable(name, OUTPUT, REAL, _OUTPUT_DESCRIPTIONS[name],
+                          unit=_unit(C.OUTPUT_UNITS[name])))
+    v += [
+        Variable("inflow_model", PARAMETER, ENUMERATION, "inflow model: 1 uniform, 2 drees, "
+                 "3 updated_drees, 4 dynamic", start=4, min=1, max=4,
+                 declared_type="InflowModel"),
+        Variable("mu", PARAMETER, REAL, "trim advance ratio V / (Omega R), level flight",
+                 start=0.0, min=0.0, max=0.5),
+        Variable("turn_rate", PARAMETER, REAL, "trim turn rate (coordinated, + right)",
+                 start=0.0, unit="rad/s", min=-1.0, max=1.0),
+        Variable("azimuth_step", PARAMETER, REAL, "integration step as a rotor azimuth "
+                 "increment (> 0)", start=math.radians(0.5), unit="rad",
+                 min=math.radians(0.01), max=math.radians(30.0)),
+        Variable("integrator", PARAMETER, ENUMERATION, "integrator: 1 euler, 2 rk4",
+                 start=2, min=1, max=2, declared_type="Integrator"),
+        Variable("inputs_are_offsets", PARAMETER, BOOLEAN, "true: the control inputs are "
+                 "offsets from the trim controls; false: absolute control angles",
+                 start=True),
+    ]
+    v += _helicopter_parameters()
+    for name, desc in TRIM_OUTPUTS.items():
+        v.append(Variable(name, CALCULATED, REAL, desc + " for the parameters", unit="rad"))
+    names = [x.name for x in v]
+    assert len(set(names)) == len(names), "duplicate FMU variable names"
+    return tuple(v)
+
+
+VARIABLES: tuple[Variable, ...] = _variables()
+BY_NAME: dict[str, Variable] = {v.name: v for v in VARIABLES}
+INPUTS = tuple(v.name for v in VARIABLES if v.causality == INPUT)
+OUTPUTS = tuple(v.name for v in VARIABLES if v.causality == OUTPUT)
+CALCULATED_PARAMETERS = tuple(v.name for v in VARIABLES if v.causality == CALCULATED)
+HELICOPTER_PARAMETERS = tuple(PARAMETER_INFO)
+assert INPUTS == C.CONTROLS and OUTPUTS == C.OUTPUT_NAMES
+
+
+def value_reference(name: str) -> int:
+    """Value reference of a variable (pythonfmu: the registration order)."""
+    return VARIABLES.index(BY_NAME[name])
+
+
+def enum_value(type_name: str, item: str) -> int:
+    """FMI value of an enumeration item by name ('dynamic' -> 4)."""
+    key = item.strip().lower().replace("-", "_")
+    for name, value, _ in ENUMERATIONS[type_name]:
+        if name == key:
+            return value
+    raise ValueError(f"unknown {type_name} item {item!r}; choose from "
+                     f"{', '.join(ENUM_NAMES[type_name])}")
+
+
+def enum_item(type_name: str, value: int) -> str:
+    """Item name for an FMI enumeration value (4 -> 'dynamic'); ValueError names the range."""
+    items = ENUMERATIONS[type_name]
+    for name, v, _ in items:
+        if v == value and not isinstance(value, bool):
+            return name
+    choices = ", ".join(f"{v} {n}" for n, v, _ in items)
+    raise ValueError(f"must be one of {choices}, got {value!r}")
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return str(x).lower()
+    if isinstance(x, float):
+        return f"{x:.6g}"
+    return str(x)
+
+
+def variable_table_markdown() -> str:
+    """The variable table of docs/fmu.md (value reference, name, causality, type, unit,
+    display unit, start, min, max, description)."""
+    head = ("| vr | name | causality | type | unit | display | start | min | max | "
+            "description |\n|---|---|---|---|---|---|---|---|---|---|\n")
+    rows = []
+    for i, v in enumerate(VARIABLES):
+        typ = f"{v.type} ({v.declared_type})" if v.declared_type else v.type
+        start = v.start
+        if v.declared_type and start is not None:
+            start = f"{start} ({enum_item(v.declared_type, start)})"
+        rows.append(f"| {i} | `{v.name}` | {v.causality} | {typ} | {v.unit or ''} | "
+                    f"{v.display_unit or ''} | {_fmt(start)} | {_fmt(v.min)} | "
+                    f"{_fmt(v.max)} | {v.description} |")
+    return head + "\n".join(rows) + "\n"

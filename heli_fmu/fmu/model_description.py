@@ -1,0 +1,159 @@
+"""Post-processing of pythonfmu's modelDescription.xml (FMI 2.0), from ``interface``.
+
+pythonfmu 0.7.0 writes no units, no type definitions, no min/max and no
+``<InitialUnknowns>``, and prints Real start values with 16 digits. This adds the unit
+definitions (rad with display unit deg, rad/s with deg/s, ...), the enumeration types
+``InflowModel`` and ``Integrator``, unit/displayUnit/min/max on every variable, exact
+(``repr``) start values, ``<InitialUnknowns>`` (every output and calculated parameter) and
+the default experiment, keeping the element order of fmi2ModelDescription.xsd.
+
+``osp=True`` is the variant for libcosim/OSP and Ecos, which ignore FMI 2.0 Enumeration
+variables: ``inflow_model`` and ``integrator`` stay plain Integer (with min/max), there are
+no type definitions, and the FMU gets its own GUID.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import uuid
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+from . import interface as I
+
+_ORDER = ["ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
+          "LogCategories", "DefaultExperiment", "VendorAnnotations", "ModelVariables",
+          "ModelStructure"]
+_TYPE_ELEMS = ("Real", "Integer", "Boolean", "String", "Enumeration")
+
+
+def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
+    idx = _ORDER.index(elem.tag)
+    for i, child in enumerate(list(root)):
+        if child.tag in _ORDER and _ORDER.index(child.tag) > idx:
+            root.insert(i, elem)
+            return
+    root.append(elem)
+
+
+def _fmt(v) -> str:
+    if isinstance(v, bool):
+        return str(v).lower()
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def _replace(root: ET.Element, tag: str) -> ET.Element:
+    old = root.find(tag)
+    if old is not None:
+        root.remove(old)
+    elem = ET.Element(tag)
+    _insert_ordered(root, elem)
+    return elem
+
+
+def patch_model_description(xml_bytes: bytes, osp: bool = False,
+                            guid: str | None = None) -> bytes:
+    """The post-processed modelDescription.xml (see the module docstring)."""
+    root = ET.fromstring(xml_bytes)
+    if guid is not None:
+        root.set("guid", guid)
+
+    used_units = {v.unit for v in I.VARIABLES if v.unit}
+    ud = _replace(root, "UnitDefinitions")
+    for name in (u for u in I.UNITS if u in used_units):
+        spec = I.UNITS[name]
+        ue = ET.SubElement(ud, "Unit", name=name)
+        ET.SubElement(ue, "BaseUnit", {k: str(e) for k, e in spec["base"].items()})
+        for dname, factor in (spec.get("display") or {}).items():
+            ET.SubElement(ue, "DisplayUnit", name=dname, factor=_fmt(factor))
+    missing = used_units - set(I.UNITS)
+    if missing:
+        raise ValueError(f"interface.UNITS lacks {sorted(missing)}")
+
+    if not osp:
+        td = _replace(root, "TypeDefinitions")
+        for tname, items in I.ENUMERATIONS.items():
+            en = ET.SubElement(ET.SubElement(td, "SimpleType", name=tname), "Enumeration")
+            for item, value, desc in items:
+                ET.SubElement(en, "Item", name=item, value=str(value), description=desc)
+
+    de = _replace(root, "DefaultExperiment")
+    de.set("startTime", "0.0")
+    de.set("stopTime", _fmt(I.DEFAULT_STOP_TIME))
+    de.set("stepSize", _fmt(I.DEFAULT_STEP_SIZE))
+
+    mv = root.find("ModelVariables")
+    svs = list(mv.findall("ScalarVariable"))
+    names = [sv.get("name") for sv in svs]
+    if names != [v.name for v in I.VARIABLES]:
+        raise ValueError("the built FMU's variables are out of step with interface.VARIABLES")
+    for sv, v in zip(svs, I.VARIABLES):
+        if int(sv.get("valueReference")) != I.value_reference(v.name):
+            raise ValueError(f"{v.name}: value reference {sv.get('valueReference')} is not "
+                             f"the interface's {I.value_reference(v.name)}")
+        te = next(c for c in sv if c.tag in _TYPE_ELEMS)
+        sv.set("description", v.description)
+        attrs = {}
+        if v.declared_type and not osp:
+            te.tag = "Enumeration"     # FMI 2.0: still read and written via fmi2Get/SetInteger
+            attrs["declaredType"] = v.declared_type
+        if v.unit:
+            attrs["unit"] = v.unit
+            if v.display_unit:
+                attrs["displayUnit"] = v.display_unit
+        if v.min is not None:
+            attrs["min"] = _fmt(v.min)
+        if v.max is not None:
+            attrs["max"] = _fmt(v.max)
+        if v.start is not None:
+            attrs["start"] = _fmt(v.start)
+        te.attrib.clear()
+        # XSD attribute order does not matter; keep a readable one
+        for k in ("declaredType", "unit", "displayUnit", "start", "min", "max"):
+            if k in attrs:
+                te.set(k, attrs[k])
+
+    ms = root.find("ModelStructure")
+    if ms is None:
+        ms = ET.SubElement(root, "ModelStructure")
+    old = ms.find("InitialUnknowns")
+    if old is not None:
+        ms.remove(old)
+    iu = ET.SubElement(ms, "InitialUnknowns")     # after Outputs (and Derivatives)
+    for i, v in enumerate(I.VARIABLES, start=1):
+        if v.causality in (I.OUTPUT, I.CALCULATED):
+            # no dependencies attribute: depends on all inputs and parameters (true here:
+            # the trim depends on every parameter, C_T and the inflow on the inputs)
+            ET.SubElement(iu, "Unknown", index=str(i))
+
+    ET.indent(root)
+    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
+
+
+def postprocess_fmu(src: str | os.PathLike, dest: str | os.PathLike | None = None,
+                    osp: bool = False, new_guid: bool = False) -> Path:
+    """Write ``dest`` (default: ``src`` in place) with the patched modelDescription.xml;
+    atomically (a zip cannot be edited in place)."""
+    src = Path(src)
+    dest = Path(dest) if dest is not None else src
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    guid = str(uuid.uuid4()) if new_guid else None
+    fd, tmp = tempfile.mkstemp(suffix=".fmu", dir=dest.parent)
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(src) as zin, \
+                zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+            for info in zin.infolist():
+                data = zin.read(info.filename)
+                if info.filename == "modelDescription.xml":
+                    data = patch_model_description(data, osp=osp, guid=guid)
+                zout.writestr(info, data, compress_type=zipfile.ZIP_DEFLATED)
+        os.replace(tmp, dest)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return dest

@@ -1,0 +1,262 @@
+"""The FMU slave: a thin adapter from pythonfmu's ``Fmi2Slave`` to the native model.
+
+No physics here: the adapter stores variable values, builds a ``HelicopterModel`` from
+the parameters at ``exit_initialization_mode``, trims it, and steps its ``Simulator``
+(which sub-steps every communication step at the configured azimuth step, with a last
+partial step). Variables and their order come from ``interface.VARIABLES``.
+
+Error semantics (pythonfmu 0.7.0 can only return OK, Discard or Fatal, never fmi2Error):
+
+* bad parameters or an untrimmable flight condition: ``exit_initialization_mode`` raises
+  ``FMUParameterError`` with a one-line reason; pythonfmu returns fmi2Fatal and logs
+  ``repr(exc)`` (with logging on). The host survives and may free the instance; it must
+  not call anything else on it.
+* a NaN or infinite input: the setter keeps the last good value and logs at error
+  status; the next ``do_step`` returns Discard with a log message. A later finite value
+  clears it.
+* divergence (a state beyond the native model's bounds, e.g. |u| > 500 m/s): Discard
+  and a log message; every further ``do_step`` is a Discard too.
+
+Nothing is stored at module level: two instances in one process are independent.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.default_experiment import DefaultExperiment
+from pythonfmu.enums import Fmi2Initial, Fmi2Status
+
+from .. import __version__
+from .. import conventions as C
+from ..config import ConfigError, load_helicopter
+from ..model import HelicopterModel
+from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, SimulationDiverged
+from ..trim import FlightCondition, OperatingPoint, TrimError
+from . import interface as I
+
+_PYTHONFMU_TYPE = {I.REAL: Real, I.INTEGER: Integer, I.ENUMERATION: Integer, I.BOOLEAN: Boolean}
+_PARAMETERS = tuple(v.name for v in I.VARIABLES if v.causality == I.PARAMETER)
+
+
+class FMUParameterError(ValueError):
+    """A parameter set the FMU cannot run; the message is the one-line reason."""
+
+
+class HelicopterAdapter(Fmi2Slave):
+    """Base of the pythonfmu model class ``Helicopter`` (see helicopter_fmu_slave.py)."""
+
+    author = "heli-fmu"
+    version = __version__
+    description = ("Rotorcraft flight dynamics (individual flapping blades, four inflow "
+                   "models), trimmed at initialisation")
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=I.DEFAULT_STOP_TIME,
+                                           step_size=I.DEFAULT_STEP_SIZE)
+    #: which copy of heli_fmu runs (set by the pythonfmu script, logged at instantiation)
+    package_origin = "heli_fmu (origin not recorded)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._values = {v.name: (v.start if v.start is not None else 0.0)
+                        for v in I.VARIABLES}
+        self._model = None            # HelicopterModel, built at exit_initialization_mode
+        self._sim = None              # its Simulator
+        self._built_from = None       # the parameter values the model was built from
+        self._input_errors = {}       # input name -> message, while a bad value is held
+        self._diverged = None         # message once the state left its bounds
+        self._outputs_stale = False   # an input changed since the outputs were computed
+        for v in I.VARIABLES:
+            self.register_variable(self._scalar_variable(v))
+        self._log(f"{self.package_origin}", Fmi2Status.ok, category="logAll")
+
+    # ------------------------------------------------------------ registration
+    def _scalar_variable(self, v: I.Variable):
+        cls = _PYTHONFMU_TYPE[v.type]
+        kw = dict(causality=getattr(Fmi2Causality, v.causality),
+                  variability=getattr(Fmi2Variability, v.variability),
+                  description=v.description, getter=lambda n=v.name: self._values[n])
+        if v.causality == I.OUTPUT:
+            kw["getter"] = lambda n=v.name: self._output(n)
+        if v.initial is not None:
+            kw["initial"] = getattr(Fmi2Initial, v.initial)
+        if v.causality == I.INPUT:
+            kw["setter"] = lambda x, n=v.name: self._set_input(n, x)
+        elif v.causality == I.PARAMETER:
+            kw["setter"] = lambda x, n=v.name, t=v.python_type: self._set_parameter(n, t, x)
+        return cls(v.name, **kw)
+
+    def _log(self, msg: str, status=Fmi2Status.ok, category=None) -> None:
+        # the FMI logger callback takes a printf format string: escape '%'
+        self.log(str(msg).replace("%", "%%"), status=status, category=category)
+
+    # ---------------------------------------------------------------- setters
+    def _set_input(self, name: str, value) -> None:
+        x = float(value)
+        if not math.isfinite(x):
+            msg = (f"input {name} = {x!r} is not finite; keeping the last finite value "
+                   f"{self._values[name]!r} rad and refusing the next step")
+            self._input_errors[name] = msg
+            self._log(msg, Fmi2Status.error)
+            return
+        self._input_errors.pop(name, None)
+        if x != self._values[name]:
+            self._values[name] = x
+            self._outputs_stale = True     # C_T and the inflow depend on the controls
+
+    def _set_parameter(self, name: str, pytype: type, value) -> None:
+        if self._sim is not None:
+            self._log(f"parameter {name} is fixed after initialisation; "
+                      f"{value!r} ignored (reset the instance to change it)", Fmi2Status.warning)
+            return
+        self._values[name] = pytype(value)
+
+    # ---------------------------------------------------------- initialisation
+    def exit_initialization_mode(self):
+        # Raising is the only way to fail here in pythonfmu 0.7.0 (-> fmi2Fatal with
+        # repr(exc) in the log). Do not log just before raising: it loses the text.
+        model, settings = self._make_model()
+        try:
+            cond = FlightCondition(mu=self._values["mu"], turn_rate=self._values["turn_rate"])
+        except ValueError as exc:
+            raise FMUParameterError(str(exc)) from None
+        try:
+            op = model.trim(cond)
+        except TrimError as exc:
+            raise FMUParameterError(
+                f"cannot trim {model.inflow} inflow at mu = {cond.mu:g}, turn rate "
+                f"{math.degrees(cond.turn_rate):g} deg/s: {exc}") from None
+        self._start(model, op, settings)
+        tc = self._sim.trim_controls
+        self._log(f"trimmed ({model.inflow} inflow, mu = {cond.mu:g}): " + ", ".join(
+            f"{n} = {math.degrees(x):.4f} deg" for n, x in zip(C.CONTROLS, tc)), Fmi2Status.ok,
+            category="logAll")
+
+    def _make_model(self):
+        """HelicopterModel and (azimuth step deg, integrator) from the parameters;
+        FMUParameterError naming the first bad parameter."""
+        vals = self._values
+        try:
+            inflow = I.enum_item("InflowModel", vals["inflow_model"])
+        except ValueError as exc:
+            raise FMUParameterError(f"inflow_model {exc}") from None
+        try:
+            integrator = I.enum_item("Integrator", vals["integrator"])
+        except ValueError as exc:
+            raise FMUParameterError(f"integrator {exc}") from None
+        az = vals["azimuth_step"]
+        if not (math.isfinite(az) and az > 0.0):
+            raise FMUParameterError(f"azimuth_step must be a finite angle > 0 rad, got {az!r}")
+        az_deg = math.degrees(az)
+        if not MIN_AZIMUTH_STEP_DEG <= az_deg <= MAX_AZIMUTH_STEP_DEG:
+            raise FMUParameterError(
+                f"azimuth_step must be between {MIN_AZIMUTH_STEP_DEG} and "
+                f"{MAX_AZIMUTH_STEP_DEG} deg, got {az!r} rad ({az_deg:g} deg)")
+        try:
+            heli = load_helicopter().replace({n: vals[n] for n in I.HELICOPTER_PARAMETERS})
+        except ConfigError as exc:
+            raise FMUParameterError(str(exc)) from None
+        return HelicopterModel(heli, inflow=inflow), (az_deg, integrator)
+
+    def _start(self, model, op, settings) -> None:
+        try:
+            self._sim = model.simulator(op, *settings)
+        except ValueError as exc:
+            raise FMUParameterError(str(exc)) from None
+        self._model = model
+        self._built_from = {n: self._values[n] for n in _PARAMETERS}
+        for name, x in zip(I.CALCULATED_PARAMETERS,
+                           (*op.controls, op.theta, op.phi)):
+            self._values[name] = float(x)
+        self._sim.set_controls(self._controls())
+        self._update_outputs()
+
+    def _controls(self) -> np.ndarray:
+        u = np.array([self._values[n] for n in C.CONTROLS])
+        return self._sim.trim_controls + u if self._values["inputs_are_offsets"] else u
+
+    def _update_outputs(self) -> None:
+        for name, x in zip(C.OUTPUT_NAMES, self._sim.outputs()):
+            self._values[name] = float(x)
+        self._outputs_stale = False
+
+    def _output(self, name: str) -> float:
+        """An output for the current inputs: C_T and the inflow in use feed through from
+        the controls, so a new input value shows at once (same state, new controls)."""
+        if self._outputs_stale and self._sim is not None and not self._input_errors \
+                and self._diverged is None:
+            self._sim.set_controls(self._controls())
+            self._update_outputs()
+        return self._values[name]
+
+    # -------------------------------------------------------------- stepping
+    def do_step(self, current_time, step_size):
+        if self._sim is None:
+            self._log("do_step before initialisation", Fmi2Status.error)
+            return False
+        if self._diverged is not None:
+            self._log(f"do_step at t = {current_time:.6g} s refused: the simulation diverged "
+                      f"earlier ({self._diverged}); reset the instance", Fmi2Status.discard)
+            return False
+        if self._input_errors:
+            self._log(f"do_step at t = {current_time:.6g} s refused: "
+                      + "; ".join(self._input_errors.values()), Fmi2Status.discard)
+            return False
+        self._sim.set_controls(self._controls())
+        try:
+            self._sim.advance(step_size)
+        except SimulationDiverged as exc:
+            self._diverged = str(exc)
+            self._log(f"simulation diverged in the step from t = {current_time:.6g} s: {exc}",
+                      Fmi2Status.discard)
+            return False
+        except ValueError as exc:
+            self._log(f"do_step at t = {current_time:.6g} s refused: {exc}", Fmi2Status.discard)
+            return False
+        self._update_outputs()
+        return True
+
+    # ----------------------------------------------------------- FMU state
+    def _get_fmu_state(self):
+        """All variable values, the simulator state (x, controls, time), the trim it
+        started from, and the error flags; JSON-safe (floats round-trip exactly)."""
+        op = None if self._sim is None else self._sim.op
+        return {
+            "values": dict(self._values),
+            "built_from": None if self._built_from is None else dict(self._built_from),
+            "sim": None if self._sim is None else self._sim.get_state().tolist(),
+            "trim": None if op is None else {
+                "controls": op.controls.tolist(), "theta": op.theta, "phi": op.phi,
+                "x0": op.x0.tolist(), "residual": op.residual, "iterations": op.iterations,
+                "trim_controls": self._sim.trim_controls.tolist()},
+            "input_errors": dict(self._input_errors),
+            "diverged": self._diverged,
+            "outputs_stale": self._outputs_stale,
+        }
+
+    def _set_fmu_state(self, state):
+        # never mutate `state`: the host may restore it many times
+        values = dict(state["values"])
+        built_from = state["built_from"]
+        if state["sim"] is None:
+            self._model = self._sim = self._built_from = None
+        else:
+            if self._sim is None or self._built_from != built_from:
+                self._rebuild(values, built_from, state["trim"])
+            self._sim.set_state(np.array(state["sim"], dtype=float))
+        self._values = values
+        self._input_errors = dict(state["input_errors"])
+        self._diverged = state["diverged"]
+        self._outputs_stale = state["outputs_stale"]
+
+    def _rebuild(self, values, built_from, trim) -> None:
+        """Model and simulator from a saved state, without trimming again."""
+        self._values = {**values, **built_from}
+        model, settings = self._make_model()
+        cond = FlightCondition(mu=built_from["mu"], turn_rate=built_from["turn_rate"])
+        op = OperatingPoint(cond, model.inflow, np.array(trim["controls"]), trim["theta"],
+                            trim["phi"], np.array(trim["x0"]), trim["residual"],
+                            trim["iterations"])
+        self._start(model, op, settings)
+        self._sim.trim_controls = np.array(trim["trim_controls"])

@@ -1,0 +1,79 @@
+"""The built FMUs: fmpy validate, the model description, what the FMU carries."""
+
+import json
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+from heli_fmu import conventions as C
+from heli_fmu.config import PARAMETER_INFO
+from heli_fmu.fmu import interface as I
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_fmpy_validate_reports_no_problem(fmus):
+    assert validate_fmu(str(fmus["main"])) == []
+    assert validate_fmu(str(fmus["osp"])) == []
+    assert f"{fmus['main']}: no problems" in fmus["build_log"]
+
+
+def test_model_description_has_units_ranges_enumerations_and_structure(fmus):
+    md = read_model_description(str(fmus["main"]))
+    v = {x.name: x for x in md.modelVariables}
+    assert [x.name for x in md.modelVariables] == [x.name for x in I.VARIABLES]
+    assert all(v[n].causality == "input" and v[n].unit == "rad" and v[n].displayUnit == "deg"
+               for n in C.CONTROLS)
+    assert [n for n in v if v[n].causality == "output"] == list(C.OUTPUT_NAMES)
+    assert v["u"].unit == "m/s" and v["q"].displayUnit == "deg/s"
+    assert v["inflow_model"].type == "Enumeration" and v["inflow_model"].start == "4"
+    assert [i.name for i in v["inflow_model"].declaredType.items] == list(C.INFLOW_MODELS)
+    assert v["integrator"].type == "Enumeration" and v["integrator"].start == "2"
+    assert v["inputs_are_offsets"].type == "Boolean" and v["inputs_are_offsets"].start == "true"
+    assert v["azimuth_step"].displayUnit == "deg" and float(v["azimuth_step"].min) > 0
+    assert v["mu"].min == "0.0" and v["mu"].max == "0.5"
+    assert all(n in v and v[n].causality == "parameter" for n in PARAMETER_INFO)
+    assert v["main_rotor.blades"].type == "Integer" and v["body.mass"].unit == "kg"
+    assert float(v["main_rotor.radius"].start) == 6.6
+    assert all(v[n].causality == "calculatedParameter" and v[n].displayUnit == "deg"
+               for n in I.CALCULATED_PARAMETERS)
+    unknowns = {u.variable.name for u in md.initialUnknowns}
+    assert unknowns == set(C.OUTPUT_NAMES) | set(I.CALCULATED_PARAMETERS)
+    assert md.defaultExperiment.stepSize == "0.01"
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    # value references are the interface order
+    assert all(v[x.name].valueReference == i for i, x in enumerate(I.VARIABLES))
+
+
+def test_osp_variant_has_plain_integers_and_its_own_guid(fmus):
+    main = read_model_description(str(fmus["main"]))
+    osp = read_model_description(str(fmus["osp"]))
+    v = {x.name: x for x in osp.modelVariables}
+    assert v["inflow_model"].type == "Integer" and (v["inflow_model"].min, v["inflow_model"].max) == ("1", "4")
+    assert v["integrator"].type == "Integer"
+    assert osp.guid != main.guid
+    with zipfile.ZipFile(fmus["osp"]) as z:
+        assert ET.fromstring(z.read("modelDescription.xml")).find("TypeDefinitions") is None
+
+
+def test_fmu_carries_the_package_and_requirements(fmus):
+    with zipfile.ZipFile(fmus["main"]) as z:
+        names = z.namelist()
+        req = z.read("resources/requirements.txt").decode()
+        bundle = json.loads(z.read("resources/heli_fmu_bundle.json"))
+    assert "resources/helicopter_fmu_slave.py" in names
+    assert "resources/heli_fmu/fmu/slave.py" in names
+    assert "resources/heli_fmu/data/paper_helicopter.toml" in names
+    assert "binaries/linux64/Helicopter.so" in names
+    assert not [n for n in names if "__pycache__" in n or n.endswith((".nbi", ".nbc", ".pyc"))]
+    assert not [n for n in names if "/tests/" in n or "/results/" in n]
+    assert all(f"{p}>=" in req for p in ("numpy", "scipy", "numba"))
+    assert len(bundle["hash"]) == 16 and bundle["python"] == "3.11"
+
+
+def test_docs_variable_table_is_generated_from_the_interface():
+    text = (ROOT / "docs" / "fmu.md").read_text()
+    assert I.variable_table_markdown() in text
