@@ -175,6 +175,11 @@ def build_parser() -> argparse.ArgumentParser:
         harness.add_commands(sub)
     except ImportError:
         pass
+    try:
+        from .ssp import runner
+        runner.add_commands(sub)
+    except ImportError:
+        pass
     return ap
 
 

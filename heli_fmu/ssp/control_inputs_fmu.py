@@ -1,0 +1,110 @@
+"""ControlInputs: the pilot-input generator of the SSP systems (pythonfmu script).
+
+Four outputs ``theta_0 theta_1c theta_1s theta_tr`` (rad): the trim values
+``trim_theta_0 .. trim_theta_tr`` plus, in one control, a step, a doublet or a 3-2-1-1
+of the shapes in ``heli_fmu.inputs`` (the same objects the native simulator uses).
+
+Parameters:
+    trim_theta_0, trim_theta_1c, trim_theta_1s, trim_theta_tr  rad, held values
+    input_kind     Integer: 0 none, 1 step, 2 doublet, 3 3-2-1-1. A plain Integer, not an
+                   FMI Enumeration: libcosim and Ecos ignore Enumeration variables.
+    input_control  Integer 1..4 = theta_0, theta_1c, theta_1s, theta_tr
+    input_time     s, start of the input
+    input_size     rad, amplitude
+    input_width    s, pulse width of the doublet (default) and the 3-2-1-1 unit
+
+Timing: after ``do_step(t, h)`` the outputs hold the input law at t + h, and after
+initialisation the law at the start time. So in a fixed-step master the value at
+communication point t is the law at t, and a connected FMU that steps from t holds that
+value over [t, t + h), exactly like a native run with the input applied at its time.
+
+A bad parameter raises in ``exit_initialization_mode`` (fmi2Fatal; the reason is in the
+log). The script needs only ``heli_fmu.conventions`` and ``heli_fmu.inputs`` (no numba).
+The build bundles those two files into ``resources/control_inputs_lib/`` (a private
+package name: a bundled ``heli_fmu`` would be the one the Helicopter FMU imports when this
+FMU is instantiated first in a process).
+"""
+
+from __future__ import annotations
+
+import math
+
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+
+try:    # the FMU: its bundled copy, under a private name (never shadows heli_fmu)
+    from control_inputs_lib import conventions as C
+    from control_inputs_lib.inputs import Doublet, Multistep3211, Step
+except ImportError:     # the build (pythonfmu imports this script) or the source tree
+    from heli_fmu import conventions as C
+    from heli_fmu.inputs import Doublet, Multistep3211, Step
+
+INPUT_KINDS = ("none", "step", "doublet", "3211")   # index = input_kind
+
+
+class ControlInputs(Fmi2Slave):
+    author = "heli-fmu"
+    description = ("Pilot inputs: trim controls plus a step, doublet or 3-2-1-1 in one "
+                   "control (rad)")
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._out = {n: 0.0 for n in C.CONTROLS}
+        self._trim = {f"trim_{n}": 0.0 for n in C.CONTROLS}
+        self.input_kind = 1
+        self.input_control = 1
+        self.input_time = 0.5
+        self.input_size = 0.0
+        self.input_width = Doublet.__dataclass_fields__["width"].default
+        self._shape = None
+        self._start = 0.0
+        for n in C.CONTROLS:
+            self.register_variable(Real(n, causality=Fmi2Causality.output,
+                                        variability=Fmi2Variability.continuous,
+                                        getter=(lambda n=n: self._out[n])))
+        for n in self._trim:
+            self.register_variable(Real(n, causality=Fmi2Causality.parameter,
+                                        variability=Fmi2Variability.fixed,
+                                        getter=(lambda n=n: self._trim[n]),
+                                        setter=(lambda v, n=n: self._trim.__setitem__(n, v))))
+        fixed = dict(causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed)
+        self.register_variable(Integer("input_kind", **fixed))
+        self.register_variable(Integer("input_control", **fixed))
+        self.register_variable(Real("input_time", **fixed))
+        self.register_variable(Real("input_size", **fixed))
+        self.register_variable(Real("input_width", **fixed))
+
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._start = float(start_time)
+
+    def exit_initialization_mode(self):
+        for k, v in self._trim.items():
+            if not math.isfinite(v):
+                raise ValueError(f"ControlInputs: {k} must be finite, got {v!r}")
+        if self.input_kind not in range(len(INPUT_KINDS)):
+            raise ValueError(f"ControlInputs: input_kind must be 0 (none), 1 (step), "
+                             f"2 (doublet) or 3 (3-2-1-1), got {self.input_kind!r}")
+        if self.input_control not in range(1, len(C.CONTROLS) + 1):
+            raise ValueError(f"ControlInputs: input_control must be 1..4 "
+                             f"({', '.join(C.CONTROLS)}), got {self.input_control!r}")
+        control = C.CONTROLS[self.input_control - 1]
+        kind = INPUT_KINDS[self.input_kind]
+        size, time, width = float(self.input_size), float(self.input_time), float(self.input_width)
+        if kind == "none":
+            self._shape = None
+        elif kind == "step":                      # the shapes check size, time, width
+            self._shape = Step(control, size, time)
+        elif kind == "doublet":
+            self._shape = Doublet(control, size, time, width)
+        else:
+            self._shape = Multistep3211(control, size, time, width)
+        self._evaluate(self._start)
+
+    def _evaluate(self, t: float) -> None:
+        for n in C.CONTROLS:
+            self._out[n] = self._trim[f"trim_{n}"]
+        if self._shape is not None:
+            self._out[self._shape.control] += self._shape.value(t)
+
+    def do_step(self, current_time, step_size):
+        self._evaluate(current_time + step_size)
+        return True
