@@ -170,16 +170,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="short runs (smoke test)")
     p.set_defaults(func=cmd_reproduce)
 
-    try:
-        from .fmu import harness
-        harness.add_commands(sub)
-    except ImportError:
-        pass
-    try:
-        from .ssp import runner
-        runner.add_commands(sub)
-    except ImportError:
-        pass
+    from .fmu import harness
+    from .ssp import runner
+    harness.add_commands(sub)
+    runner.add_commands(sub)
     return ap
 
 
