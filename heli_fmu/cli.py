@@ -138,7 +138,8 @@ def cmd_reproduce(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = OneLineParser(prog="heli-fmu", description=__doc__.splitlines()[0])
+    ap = OneLineParser(prog="heli-fmu", description="Trim, linearise and fly the paper's "
+                       "helicopter; run its FMU and SSP cases.")
     sub = ap.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("trim", help="trim a flight condition")

@@ -3,7 +3,7 @@
 Everything that names an FMU variable reads it from here: the slave's registration
 (value references follow the order of ``VARIABLES``), the model-description
 post-processing (units, displayUnit, min/max, enumerations, start values), the variable
-table of docs/fmu.md and the SSP files.
+table of README.md and the SSP files.
 
 SI units and radians throughout; ``display_unit`` is what a tool shows (deg, deg/s).
 Helicopter parameters keep their dotted names from ``heli_fmu.config.PARAMETER_INFO``
@@ -230,7 +230,7 @@ def _fmt(x) -> str:
 
 
 def variable_table_markdown() -> str:
-    """The variable table of docs/fmu.md (value reference, name, causality, type, unit,
+    """The variable table of README.md (value reference, name, causality, type, unit,
     display unit, start, min, max, description)."""
     head = ("| vr | name | causality | type | unit | display | start | min | max | "
             "description |\n|---|---|---|---|---|---|---|---|---|---|\n")

@@ -24,7 +24,7 @@ publishes the input law at the end of its step, so over [t, t + h) the Helicopte
 law's value at t: no delay with respect to a single-FMU run with the same input.
 
 The process ends with ``os._exit`` after the CSV is written (pythonfmu's library can abort
-at interpreter exit; see docs/ssp.md).
+at interpreter exit; see README.md, "SSP system integration").
 """
 
 from __future__ import annotations

@@ -75,5 +75,5 @@ def test_fmu_carries_the_package_and_requirements(fmus):
 
 
 def test_docs_variable_table_is_generated_from_the_interface():
-    text = (ROOT / "docs" / "fmu.md").read_text()
+    text = (ROOT / "README.md").read_text()
     assert I.variable_table_markdown() in text
