@@ -16,6 +16,7 @@ from .conventions import (EULER, IAZIMUTH, IBETA, IBETA_DOT, ILAMBDA, IP, IQ, IR
                           IU, IV, IW, N_AUX, N_BLADES, N_STATES, DYNAMIC)
 from .dynamics import derivatives
 from .jit import njit
+from .outputs import fill_outputs
 
 TWO_PI = 2.0 * math.pi
 
@@ -70,11 +71,13 @@ def check_state(x):
 
 
 @njit
-def advance(x, controls, p, h, H, method):
-    """Integrate x over the interval H (s) at step h (s), in place.
+def advance(x, controls, params_record, h, H, method, out):
+    """Integrate x over the interval H (s) at step h (s), in place, and fill out with the
+    outputs (outputs.fill_outputs) at the end.
 
     Returns 0, or 1 + the index of the first state that left its bounds (the state is
-    then left as it was at the start of the failing step)."""
+    then left as it was at the start of the failing step, and out is not touched)."""
+    p = params_record[0]
     k1 = np.empty(N_STATES)
     k2 = np.empty(N_STATES)
     k3 = np.empty(N_STATES)
@@ -98,11 +101,13 @@ def advance(x, controls, p, h, H, method):
         if status != 0:
             x[:] = x_prev
             return status
+    fill_outputs(x, controls, p, out)
     return 0
 
 
 @njit
-def periodic_solution(x, controls, p, steps_per_rev, tol, max_revs, xdot_mean, aux_mean):
+def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, xdot_mean,
+                      aux_mean):
     """Inner loop: the body held at x, integrate flap (and dynamic inflow) with RK4 at
     2 pi / steps_per_rev azimuth until two consecutive revolutions differ by less than
     tol (max norm over the stations); average the body accelerations and aux values of
@@ -111,6 +116,7 @@ def periodic_solution(x, controls, p, steps_per_rev, tol, max_revs, xdot_mean, a
     x is updated in place with the periodic rotor state at its starting azimuth.
     Returns (revolutions run, last revolution-to-revolution difference).
     """
+    p = params_record[0]
     n_rotor = 2 * N_BLADES + (3 if p.inflow == DYNAMIC else 0)
     prev = np.zeros((steps_per_rev, n_rotor))
     cur = np.zeros((steps_per_rev, n_rotor))

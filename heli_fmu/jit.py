@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import os
 
-_DISABLED = os.environ.get("HELI_FMU_NO_JIT", "") not in ("", "0")
+JIT_DISABLED = os.environ.get("HELI_FMU_NO_JIT", "") not in ("", "0")
 
-if _DISABLED:
+if JIT_DISABLED:
     def njit(*args, **kwargs):
         if len(args) == 1 and callable(args[0]) and not kwargs:
             return args[0]

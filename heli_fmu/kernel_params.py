@@ -1,7 +1,10 @@
-"""Flat, numba-friendly parameter record built once from a Helicopter.
+"""Flat parameter set built once from a Helicopter, for the kernels.
 
-The compiled kernels take this NamedTuple; every field is SI. Derived quantities
-(flap inertia, spring, normalisations) are computed here from config, not stored in files.
+``KernelParams`` is a NamedTuple (every field SI) for the Python side; its ``record``
+field holds the same numbers as a one-element numpy structured array, which is what the
+compiled kernels take: numba passes an array in well under a microsecond, where unboxing
+a 50-field tuple costs several. Derived quantities (flap inertia, spring,
+normalisations) are computed here from config, not stored in files.
 """
 
 from __future__ import annotations
@@ -12,11 +15,13 @@ from typing import NamedTuple
 import numpy as np
 
 from .config import Helicopter
+from .jit import JIT_DISABLED
 
 #: Gauss-Legendre points along the aerodynamic span. The blade-element integrands of this
 #: model (linear lift, small angles, linear twist and inflow) are polynomials of degree 3
 #: in the radius, so 4 points integrate them exactly; tests check that 16 agree.
 DEFAULT_STATIONS = 4
+MAX_STATIONS = 32
 
 
 class KernelParams(NamedTuple):
@@ -72,16 +77,44 @@ class KernelParams(NamedTuple):
     vf_z: float
     # inflow model id (conventions.INFLOW_MODELS)
     inflow: int
+    #: the same numbers as a one-element structured array, for the kernels (see record())
+    record: np.ndarray = None
+
+
+def record(p: KernelParams) -> np.ndarray:
+    """One-element structured array with every field of p; the span stations are padded
+    to MAX_STATIONS with n_stations giving the count. With the kernels running as plain
+    Python (HELI_FMU_NO_JIT) it is a recarray, so that fields read as attributes there."""
+    fields = [f for f in KernelParams._fields if f not in ("r_bar", "dr", "record")]
+    dtype = np.dtype([(f, "i8" if f == "inflow" else "f8") for f in fields]
+                     + [("n_stations", "i8"), ("r_bar", "f8", (MAX_STATIONS,)),
+                        ("dr", "f8", (MAX_STATIONS,))], align=True)
+    rec = np.zeros(1, dtype=dtype)
+    for f in fields:
+        rec[0][f] = getattr(p, f)
+    n = len(p.r_bar)
+    rec[0]["n_stations"] = n
+    rec[0]["r_bar"][:n] = p.r_bar
+    rec[0]["dr"][:n] = p.dr
+    return np.rec.array(rec) if JIT_DISABLED else rec
+
+
+def with_values(p: KernelParams, **changes) -> KernelParams:
+    """p with some fields changed, its record rebuilt."""
+    q = p._replace(**changes)
+    return q._replace(record=record(q))
 
 
 def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATIONS) -> KernelParams:
+    if not 2 <= stations <= MAX_STATIONS:
+        raise ValueError(f"blade stations must be between 2 and {MAX_STATIONS}, got {stations}")
     mr, tr = heli.main_rotor, heli.tail_rotor
     x, w = np.polynomial.legendre.leggauss(stations)
     lo, hi = mr.root_cutout, 1.0
     r_bar = 0.5 * (hi - lo) * x + 0.5 * (hi + lo)
     dr = 0.5 * (hi - lo) * w * mr.radius
     hs, vs = heli.horizontal_stabiliser, heli.vertical_stabiliser
-    return KernelParams(
+    p = KernelParams(
         rho=heli.atmosphere.density, g=heli.atmosphere.gravity,
         mass=heli.body.mass, Ixx=heli.body.Ixx, Iyy=heli.body.Iyy, Izz=heli.body.Izz,
         Ixz=heli.body.Ixz,
@@ -101,6 +134,7 @@ def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATION
         vf_S=vs.area, vf_a=vs.lift_slope, vf_x=vs.x, vf_y=vs.y, vf_z=vs.z,
         inflow=int(inflow),
     )
+    return p._replace(record=record(p))
 
 
 def tip_speed(p: KernelParams) -> float:

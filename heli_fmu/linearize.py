@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from . import conventions as C
 from .integrators import periodic_solution
@@ -55,6 +54,7 @@ class LinearModel:
                       step_time: float = 0.0) -> np.ndarray:
         """States (len(time), 8) after a step of size (rad) in one control at step_time,
         exact for the piecewise-constant input (matrix exponential)."""
+        import scipy.linalg          # only here: keeps the FMU's start-up light
         j = self.inputs.index(control)
         n = len(self.states)
         M = np.zeros((n + 1, n + 1))
@@ -81,7 +81,7 @@ def body_derivatives(params, x, controls) -> np.ndarray:
     x = x.copy()
     xdot = np.zeros(C.N_STATES)
     aux = np.zeros(C.N_AUX)
-    revs, err = periodic_solution(x, controls, params, STEPS_PER_REV, INNER_TOLERANCE,
+    revs, err = periodic_solution(x, controls, params.record, STEPS_PER_REV, INNER_TOLERANCE,
                                   MAX_INNER_REVS, xdot, aux)
     if not err < 1e3 * INNER_TOLERANCE:
         raise TrimError(f"inner periodic loop did not converge in {revs} revolutions "

@@ -11,7 +11,13 @@ from .rotor.mbc import to_mbc
 
 
 @njit
-def output_vector(x, controls, p, out):
+def output_vector(x, controls, params_record, out):
+    """Fill out (len(OUTPUT_NAMES),) from the state x (kernel parameter record array)."""
+    fill_outputs(x, controls, params_record[0], out)
+
+
+@njit
+def fill_outputs(x, controls, p, out):
     """Fill out (len(OUTPUT_NAMES),) from the state x: body and position, the inflow in use,
     multi-blade and individual flap, thrust coefficient."""
     xdot = np.empty(C.N_STATES)

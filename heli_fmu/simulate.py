@@ -64,29 +64,39 @@ class Simulator:
         self.x = self.op.x0.copy()
         self.controls = self.trim_controls.copy()
         self.time = 0.0
+        self._out = np.empty(N_OUTPUTS)
+        self._out_valid = False
 
     def set_controls(self, controls) -> None:
-        c = np.asarray(controls, dtype=float)
-        if c.shape != (4,) or not np.all(np.isfinite(c)):
+        c = np.array(controls, dtype=float)
+        if c.shape != (4,) or not (math.isfinite(c[0]) and math.isfinite(c[1])
+                                   and math.isfinite(c[2]) and math.isfinite(c[3])):
             raise ValueError(f"controls must be 4 finite angles (rad), got {controls!r}")
-        self.controls = c.copy()
+        if not np.array_equal(c, self.controls):
+            self.controls = c
+            self._out_valid = False     # C_T and the inflow depend on the controls
 
     def advance(self, interval: float) -> None:
         """Integrate over interval (s): full steps, then one partial step."""
         if not (math.isfinite(interval) and interval >= 0):
             raise ValueError(f"interval must be finite and >= 0, got {interval!r}")
-        status = advance(self.x, self.controls, self.params, self.h, interval, self.method)
+        status = advance(self.x, self.controls, self.params.record, self.h, interval,
+                         self.method, self._out)
         if status:
             i = status - 1
+            self._out_valid = False
             raise SimulationDiverged(
                 f"state {C.STATE_NAMES[i]} left its bounds near t = {self.time:.4f} s "
                 f"(value {self.x[i]:.4g} before the failing step)")
+        self._out_valid = True
         self.time += interval
 
     def outputs(self) -> np.ndarray:
-        out = np.empty(N_OUTPUTS)
-        output_vector(self.x, self.controls, self.params, out)
-        return out
+        """Outputs (conventions.OUTPUT_NAMES) for the current state and controls."""
+        if not self._out_valid:
+            output_vector(self.x, self.controls, self.params.record, self._out)
+            self._out_valid = True
+        return self._out.copy()
 
     def get_state(self) -> np.ndarray:
         """Everything that determines the future: state, controls, time."""
@@ -100,6 +110,7 @@ class Simulator:
         self.x = s[:n].copy()
         self.controls = s[n:n + 4].copy()
         self.time = float(s[n + 4])
+        self._out_valid = False
 
 
 @dataclass

@@ -113,7 +113,7 @@ class Trimmer:
     # -- one evaluation of the residuals -------------------------------------------
     def set_inflow(self, x: np.ndarray, lam0: float) -> None:
         """Inflow states of a time-invariant model for a mean induced inflow lam0."""
-        v_hub, omega_h, mu, mu_z, cw, sw = hub_kinematics(x, self.p)
+        v_hub, omega_h, mu, mu_z, cw, sw = hub_kinematics(x, self.p.record[0])
         x[C.ILAMBDA] = lam0
         if self.p.inflow == C.DREES:
             x[C.ILAMBDA + 1], x[C.ILAMBDA + 2] = drees_harmonics(lam0, mu, mu_z, cw, sw)
@@ -135,7 +135,7 @@ class Trimmer:
         x = self.state(y, cond, rotor_from)
         xdot = np.zeros(C.N_STATES)
         aux = np.zeros(C.N_AUX)
-        revs, err = periodic_solution(x, y[:4], self.p, STEPS_PER_REV, INNER_TOLERANCE,
+        revs, err = periodic_solution(x, y[:4], self.p.record, STEPS_PER_REV, INNER_TOLERANCE,
                                       MAX_INNER_REVS, xdot, aux)
         if not err < 1e3 * INNER_TOLERANCE:
             raise TrimError(f"inner periodic loop did not converge in {revs} revolutions "
@@ -164,24 +164,34 @@ class Trimmer:
         self.x_rotor = x
         return np.array(y)
 
+    def jacobian(self, y, res, cond, x) -> np.ndarray:
+        """Forward-difference Jacobian of the residuals, each column from an inner loop
+        started at the converged rotor state x."""
+        J = np.empty((self.n, self.n))
+        for j in range(self.n):
+            d = 1e-6 if j == 6 else 1e-5
+            yj = y.copy()
+            yj[j] += d
+            rj, _, _ = self.residual(yj, cond, x)
+            J[:, j] = (rj - res) / d
+        return J
+
     def solve(self, cond: FlightCondition) -> "OperatingPoint":
+        """Newton-Raphson with a forward-difference Jacobian, updated by Broyden's rank-one
+        formula between iterations and recomputed when a step fails to reduce the
+        residual; each step is halved until the residual decreases."""
         y = self.initial_guess(cond)
         res, x, aux = self.residual(y, cond, self.x_rotor)
         self.x_rotor = x
         norm = np.max(np.abs(res))
+        J, fresh = None, False
         for it in range(1, MAX_ITERATIONS + 1):
-            J = np.empty((self.n, self.n))
-            for j in range(self.n):
-                d = 1e-6 if j == 6 else 1e-5
-                yj = y.copy()
-                yj[j] += d
-                rj, _, _ = self.residual(yj, cond, x)
-                J[:, j] = (rj - res) / d
+            if J is None:
+                J, fresh = self.jacobian(y, res, cond, x), True
             try:
                 dy = np.linalg.solve(J, -res)
             except np.linalg.LinAlgError:
                 raise TrimError(self._message("the trim Jacobian is singular", res)) from None
-            # damped step: halve until the residual decreases
             step = 1.0
             for _ in range(12):
                 y_new = y + step * dy
@@ -192,9 +202,17 @@ class Trimmer:
                     n_new = np.inf
                 if np.isfinite(n_new) and n_new < norm:
                     break
+                if not fresh:          # an updated Jacobian failed: compute it afresh
+                    break
                 step *= 0.5
             else:
                 raise TrimError(self._message(f"trim stalled after {it} iterations", res))
+            if not (np.isfinite(n_new) and n_new < norm):
+                J = None
+                continue
+            s_y = y_new - y
+            J = J + np.outer(r_new - res - J @ s_y, s_y) / (s_y @ s_y)
+            fresh = False
             y, res, x, aux, norm = y_new, r_new, x_new, aux_new, n_new
             self.x_rotor = x
             if np.any(np.abs(y[:6]) > MAX_ANGLE):

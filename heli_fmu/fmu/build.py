@@ -17,7 +17,9 @@ Steps:
    ``<InitialUnknowns>``; the OSP variant (same binary and resources, plain Integer
    ``inflow_model``/``integrator``, its own GUID) goes to ``osp/Helicopter.fmu``;
 4. the built FMU runs once in a fresh process (instantiate, initialise, a few steps per
-   integrator) so numba's on-disk cache of the bundled copy is warm;
+   integrator) with its per-user copy in a temporary directory, and the numba cache
+   files that run leaves are added to the FMUs' ``resources/heli_fmu``: on the same kind
+   of processor the FMU then starts without compiling;
 5. both FMUs are validated as ``fmpy validate`` does; any problem fails the build.
 
 Run this in its own process: the pythonfmu builder imports the slave script, and an FMU
@@ -30,10 +32,12 @@ import argparse
 import hashlib
 import importlib.metadata
 import json
+import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import zipfile
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]          # .../heli_fmu
@@ -101,8 +105,13 @@ def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True
         postprocess_fmu(raw, osp_fmu, osp=True, new_guid=True)
     echo(f"built {main_fmu} and {osp_fmu} (heli_fmu {info['version']}, bundle {info['hash']})")
     if warm:
-        warm_cache(main_fmu)
-        echo("warmed the numba cache of the bundled heli_fmu")
+        with tempfile.TemporaryDirectory(prefix="heli_fmu_cache_") as cache:
+            warm_cache(main_fmu, cache_dir=cache)
+            compiled = compiled_kernels(Path(cache) / info["hash"] / "heli_fmu")
+        for fmu in (main_fmu, osp_fmu):
+            add_resources(fmu, compiled, prefix="resources/heli_fmu/")
+        echo(f"compiled the kernels and added numba's cache ({len(compiled)} files) to the "
+             f"FMUs")
     if check:
         for fmu in (main_fmu, osp_fmu):
             problems = validate(fmu)
@@ -112,12 +121,36 @@ def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True
     return main_fmu, osp_fmu
 
 
-def warm_cache(fmu: Path, timeout: float = 600.0) -> None:
-    """Run the FMU once in a fresh process (its bundled heli_fmu, not this one)."""
+def warm_cache(fmu: Path, cache_dir: str | None = None, timeout: float = 600.0) -> None:
+    """Run the FMU once in a fresh process (its bundled heli_fmu, not this one), with its
+    per-user copy in cache_dir if given."""
+    env = dict(os.environ)
+    if cache_dir is not None:
+        env["HELI_FMU_CACHE_DIR"] = str(cache_dir)
     p = subprocess.run([sys.executable, str(WORKER), "warm", str(fmu)], capture_output=True,
-                       text=True, timeout=timeout)
+                       text=True, timeout=timeout, env=env)
     if p.returncode != 0:
         raise BuildError(f"running the built FMU failed: {p.stderr.strip()[-2000:]}")
+
+
+def compiled_kernels(package: Path) -> dict[str, bytes]:
+    """numba's cache files (index .nbi, code .nbc) of a warmed package copy, by path
+    relative to the package. numba keys them on the source's content hash, the function's
+    signature and the CPU, so they are valid wherever the same sources run on the same
+    kind of processor; elsewhere numba ignores them and compiles."""
+    if not package.is_dir():
+        raise BuildError(f"the warm-up left no package copy at {package}")
+    return {p.relative_to(package).as_posix(): p.read_bytes()
+            for p in sorted(package.rglob("__pycache__/*")) if p.suffix in (".nbi", ".nbc")}
+
+
+def add_resources(fmu: Path, files: dict[str, bytes], prefix: str) -> None:
+    """Append files to the FMU archive under prefix."""
+    with zipfile.ZipFile(fmu, "a", compression=zipfile.ZIP_DEFLATED) as z:
+        present = set(z.namelist())
+        for rel, data in files.items():
+            if prefix + rel not in present:
+                z.writestr(prefix + rel, data)
 
 
 def validate(fmu: Path) -> list[str]:

@@ -150,10 +150,11 @@ def cosim_case(case: dict) -> dict:
 
 def warm(fmu_path: str) -> None:
     """Compile and cache the numba kernels of the FMU's own heli_fmu copy: every
-    integrator, a few steps each."""
-    for integrator in (2, 1):
+    integrator and both kinds of inflow model (trimmed inside or outside the inner
+    loop), a few steps each."""
+    for integrator, inflow in ((2, 4), (1, 1)):     # (rk4, dynamic), (euler, uniform)
         out = run_case({"fmu": fmu_path, "duration": 0.03, "comm_step": 0.01,
-                        "start_values": {"integrator": integrator},
+                        "start_values": {"integrator": integrator, "inflow_model": inflow},
                         "steps": [["theta_0", 0.001, 0.01]], "outputs": ["u", "C_T"]})
         if out["error"]:
             raise RuntimeError(out["error"])

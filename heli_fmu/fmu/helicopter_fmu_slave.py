@@ -12,9 +12,11 @@ Where ``heli_fmu`` comes from:
 * else the copy bundled in ``resources/heli_fmu`` is copied once to a stable per-user
   directory ``$HELI_FMU_CACHE_DIR`` or ``${XDG_CACHE_HOME:-~/.cache}/heli-fmu/<hash>/``
   (``<hash>``: content hash computed at build time, in ``resources/heli_fmu_bundle.json``),
-  with a fixed mtime on every file, and imported from there. numba's on-disk cache keys
-  on source path and mtime, and hosts extract the FMU to a new temporary directory each
-  time, so this is what lets the compiled kernels be reused between runs;
+  with a fixed mtime on every file, and imported from there. numba keeps its compiled
+  kernels in ``__pycache__`` next to the sources (keyed on their content and the CPU);
+  the build ships those of its warm-up run, and hosts extract the FMU to a new
+  temporary directory each time, so a stable copy is what keeps kernels compiled on a
+  CPU the shipped ones do not fit;
 * if that directory cannot be written, the resources copy is imported directly (the
   kernels then compile again in every new extraction directory).
 """
@@ -46,8 +48,10 @@ def _install_copy(resources: Path, digest: str) -> Path:
     root.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{digest}-", dir=root))
     try:
+        # numba's cache files (__pycache__/*.nbi, *.nbc) come along: the build adds those
+        # of its warm-up run, so the kernels need not compile on the same kind of CPU
         shutil.copytree(resources / "heli_fmu", tmp / "heli_fmu",
-                        ignore=shutil.ignore_patterns("__pycache__"))
+                        ignore=shutil.ignore_patterns("*.pyc"))
         for dirpath, _, files in os.walk(tmp):
             for f in files:
                 os.utime(os.path.join(dirpath, f), (FIXED_MTIME, FIXED_MTIME))

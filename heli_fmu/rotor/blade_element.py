@@ -49,7 +49,7 @@ def blade_aero(p, e_t, e_n, cos_beta, V0, V1, theta_ref, lam0, lam1c, lam1s, cos
     s_rft = 0.0
     t_lam = 0.0
     t_lam_r = 0.0
-    for j in range(p.r_bar.shape[0]):
+    for j in range(p.n_stations):
         r_bar = p.r_bar[j]
         rho = r_bar * p.R - p.e_R
         U_T = aT + rho * bT

@@ -68,7 +68,12 @@ def test_fmu_carries_the_package_and_requirements(fmus):
     assert "resources/heli_fmu/fmu/slave.py" in names
     assert "resources/heli_fmu/data/paper_helicopter.toml" in names
     assert "binaries/linux64/Helicopter.so" in names
-    assert not [n for n in names if "__pycache__" in n or n.endswith((".nbi", ".nbc", ".pyc"))]
+    assert not [n for n in names if n.endswith((".pyc", ".pyo"))]
+    # numba's cache of the build's warm-up run, next to the kernel sources
+    cache = [n for n in names if "__pycache__" in n]
+    assert cache and all(n.endswith((".nbi", ".nbc")) for n in cache)
+    assert any(n.startswith("resources/heli_fmu/__pycache__/integrators.advance")
+               for n in cache)
     assert not [n for n in names if "/tests/" in n or "/results/" in n]
     assert all(f"{p}>=" in req for p in ("numpy", "scipy", "numba"))
     assert len(bundle["hash"]) == 16 and bundle["python"] == "3.11"

@@ -9,13 +9,12 @@ from heli_fmu import conventions as C
 from heli_fmu.config import load_helicopter
 from heli_fmu.dynamics import derivatives, work_arrays
 from heli_fmu.integrators import advance
-from heli_fmu.kernel_params import kernel_params
+from heli_fmu.kernel_params import kernel_params, with_values
 from heli_fmu.rotor.mbc import from_mbc, to_mbc
 
 
 def _vacuum_params():
-    p = kernel_params(load_helicopter(), C.UNIFORM)
-    return p._replace(rho=0.0)
+    return with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
 
 
 def test_in_vacuo_flap_frequency_is_nu_beta():
@@ -24,7 +23,7 @@ def test_in_vacuo_flap_frequency_is_nu_beta():
     x = np.zeros(C.N_STATES)
     x[C.IBETA] = 1e-6
     xdot, aux, wk = work_arrays()
-    derivatives(x, np.zeros(4), p, True, xdot, aux, wk)
+    derivatives(x, np.zeros(4), p.record[0], True, xdot, aux, wk)
     nu = math.sqrt(-xdot[C.IBETA_DOT] / x[C.IBETA]) / p.Omega
     assert nu == pytest.approx(1.09, rel=1e-6)
 
@@ -38,7 +37,7 @@ def test_in_vacuo_flap_period_in_time():
     crossings, t, prev = [], 0.0, x[C.IBETA]
     # hub fixed: integrate only with the body at rest -> use tiny steps and watch beta_1
     for _ in range(4000):
-        advance(x, np.zeros(4), p, h, h, C.RK4)
+        advance(x, np.zeros(4), p.record, h, h, C.RK4, np.empty(24))
         t += h
         if prev > 0 >= x[C.IBETA] or prev < 0 <= x[C.IBETA]:
             crossings.append(t - h * x[C.IBETA] / (x[C.IBETA] - prev))
@@ -88,7 +87,7 @@ def test_four_gauss_stations_integrate_the_span_exactly(inflow):
     x[C.IAZIMUTH] = 0.7
     u = np.radians([8.0, 1.0, -2.0, 7.0])
     a, b = work_arrays(), work_arrays()
-    derivatives(x, u, p4, False, *a)
-    derivatives(x, u, p16, False, *b)
+    derivatives(x, u, p4.record[0], False, *a)
+    derivatives(x, u, p16.record[0], False, *b)
     np.testing.assert_allclose(a[0], b[0], rtol=1e-11, atol=1e-11)
     np.testing.assert_allclose(a[1], b[1], rtol=1e-11, atol=1e-13)

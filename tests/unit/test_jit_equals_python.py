@@ -25,7 +25,7 @@ for m in range(4):
         x[C.IAZIMUTH] = rng.uniform(0, 6.28)
         u = np.radians([8.0, 1.0, -2.0, 7.0])
         xdot, aux, wk = work_arrays()
-        derivatives(x, u, p, bool(m % 2), xdot, aux, wk)
+        derivatives(x, u, p.record[0], bool(m % 2), xdot, aux, wk)
         out.append(list(xdot) + list(aux))
 print(json.dumps(out))
 """
