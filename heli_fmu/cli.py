@@ -31,31 +31,26 @@ def _inflow(text: str) -> str:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-def _nonneg(text: str) -> float:
-    v = float(text)
-    if not math.isfinite(v) or v < 0:
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text}")
+def _number(text: str, ok, requirement: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
+    if not (math.isfinite(v) and ok(v)):
+        raise argparse.ArgumentTypeError(f"must be {requirement}, got {text}")
     return v
+
+
+def _nonneg(text: str) -> float:
+    return _number(text, lambda v: v >= 0, "a finite number >= 0")
 
 
 def _positive(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
-    return v
+    return _number(text, lambda v: v > 0, "a positive number")
 
 
 def _finite(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text}")
-    return v
+    return _number(text, lambda v: True, "finite")
 
 
 def _flight_args(p: argparse.ArgumentParser, default_inflow: str = "drees") -> None:

@@ -44,8 +44,24 @@ class Body:
     Ixz: float = _p("kg.m2", "product of inertia (eq. 7 sign convention)")
 
 
+class _Disc:
+    """Geometry shared by the main and tail rotor."""
+
+    @property
+    def disc_area(self) -> float:
+        return math.pi * self.radius ** 2
+
+    @property
+    def tip_speed(self) -> float:
+        return self.angular_speed * self.radius
+
+    @property
+    def solidity(self) -> float:
+        return self.blades * self.chord / (math.pi * self.radius)
+
+
 @dataclass(frozen=True)
-class MainRotor:
+class MainRotor(_Disc):
     radius: float = _p("m", "rotor radius R", minimum=0.0)
     angular_speed: float = _p("rad/s", "rotor speed Omega", minimum=0.0)
     blades: int = _p("1", "number of blades (4 supported)", minimum=0)
@@ -69,18 +85,6 @@ class MainRotor:
                                        minimum=0.0, maximum=1.0, exclusive_min=False)
     shaft_tilt: float = _p("rad", "forward tilt of the shaft", angle=True)
     rotation: int = _p("1", "+1 counter-clockwise seen from above, -1 clockwise")
-
-    @property
-    def disc_area(self) -> float:
-        return math.pi * self.radius ** 2
-
-    @property
-    def tip_speed(self) -> float:
-        return self.angular_speed * self.radius
-
-    @property
-    def solidity(self) -> float:
-        return self.blades * self.chord / (math.pi * self.radius)
 
     @property
     def blade_length(self) -> float:
@@ -110,7 +114,7 @@ class MainRotor:
 
 
 @dataclass(frozen=True)
-class TailRotor:
+class TailRotor(_Disc):
     radius: float = _p("m", "tail rotor radius", minimum=0.0)
     angular_speed: float = _p("rad/s", "tail rotor speed", minimum=0.0)
     blades: int = _p("1", "number of blades", minimum=0)
@@ -122,18 +126,6 @@ class TailRotor:
     hub_z: float = _p("m", "hub position from the CG, z")
     pitch_reference_radius: float = _p("1", "radius where theta_tr is the blade pitch",
                                        minimum=0.0, maximum=1.0, exclusive_min=False)
-
-    @property
-    def disc_area(self) -> float:
-        return math.pi * self.radius ** 2
-
-    @property
-    def tip_speed(self) -> float:
-        return self.angular_speed * self.radius
-
-    @property
-    def solidity(self) -> float:
-        return self.blades * self.chord / (math.pi * self.radius)
 
 
 @dataclass(frozen=True)

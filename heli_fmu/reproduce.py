@@ -28,7 +28,6 @@ import csv
 import io
 import json
 import math
-import os
 import sys
 import time
 import tomllib
@@ -41,6 +40,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from . import conventions as C
+from .atomic import atomic_path
 from .model import HelicopterModel
 from .simulate import SimulationDiverged, Step, time_step
 from .trim import FlightCondition, TrimError
@@ -140,17 +140,9 @@ def paper_results() -> dict:
 # --- atomic writes ----------------------------------------------------------------------
 
 def write_atomic(path: Path, write) -> None:
-    """Call write(binary file) on a temporary file beside path, then rename it
-    (opened normally, so the file gets the usual permissions from the umask)."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "wb") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Call write(binary file) on a temporary file beside path, then rename it."""
+    with atomic_path(path) as tmp, open(tmp, "wb") as f:
+        write(f)
 
 
 def write_text(ctx: Context, name: str, text: str) -> None:

@@ -8,16 +8,13 @@ exactly at their times.
 
 from __future__ import annotations
 
-import csv
 import math
-import os
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from . import conventions as C
+from .atomic import write_csv
 from .inputs import Doublet, Multistep3211, Step, parse_step  # noqa: F401 (re-exported)
 from .integrators import advance
 from .outputs import N_OUTPUTS, output_vector
@@ -133,21 +130,7 @@ class SimulationResult:
 
     def to_csv(self, path) -> None:
         """Write atomically: a complete file or none."""
-        path = Path(path)
-        data = np.column_stack([self.time, self.outputs, self.controls])
-        fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
-                                   suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w", newline="") as f:
-                w = csv.writer(f)
-                w.writerow(self.columns)
-                for row in data:
-                    w.writerow([repr(float(v)) for v in row])
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_csv(path, self.columns, np.column_stack([self.time, self.outputs, self.controls]))
 
 
 def simulate(params, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,

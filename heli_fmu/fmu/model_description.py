@@ -15,12 +15,12 @@ no type definitions, and the FMU gets its own GUID.
 from __future__ import annotations
 
 import os
-import tempfile
 import uuid
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+from ..atomic import atomic_path
 from . import interface as I
 
 _ORDER = ["ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
@@ -29,7 +29,9 @@ _ORDER = ["ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
 _TYPE_ELEMS = ("Real", "Integer", "Boolean", "String", "Enumeration")
 
 
-def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
+def insert_ordered(root: ET.Element, elem: ET.Element) -> None:
+    """Insert a top-level element of a model description where the FMI 2.0 schema's
+    element order puts it."""
     idx = _ORDER.index(elem.tag)
     for i, child in enumerate(list(root)):
         if child.tag in _ORDER and _ORDER.index(child.tag) > idx:
@@ -51,7 +53,7 @@ def _replace(root: ET.Element, tag: str) -> ET.Element:
     if old is not None:
         root.remove(old)
     elem = ET.Element(tag)
-    _insert_ordered(root, elem)
+    insert_ordered(root, elem)
     return elem
 
 
@@ -142,18 +144,11 @@ def postprocess_fmu(src: str | os.PathLike, dest: str | os.PathLike | None = Non
     dest = Path(dest) if dest is not None else src
     dest.parent.mkdir(parents=True, exist_ok=True)
     guid = str(uuid.uuid4()) if new_guid else None
-    fd, tmp = tempfile.mkstemp(suffix=".fmu", dir=dest.parent)
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(src) as zin, \
-                zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
-            for info in zin.infolist():
-                data = zin.read(info.filename)
-                if info.filename == "modelDescription.xml":
-                    data = patch_model_description(data, osp=osp, guid=guid)
-                zout.writestr(info, data, compress_type=zipfile.ZIP_DEFLATED)
-        os.replace(tmp, dest)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    with atomic_path(dest) as tmp, zipfile.ZipFile(src) as zin, \
+            zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            data = zin.read(info.filename)
+            if info.filename == "modelDescription.xml":
+                data = patch_model_description(data, osp=osp, guid=guid)
+            zout.writestr(info, data, compress_type=zipfile.ZIP_DEFLATED)
     return dest

@@ -34,7 +34,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import shutil
 import subprocess
 import sys
@@ -44,6 +43,8 @@ import zipfile
 from pathlib import Path
 
 from .. import conventions as C
+from ..atomic import atomic_path
+from ..fmu.model_description import insert_ordered
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -287,16 +288,9 @@ def _patch_control_inputs(xml: bytes) -> bytes:
     root = ET.fromstring(xml)
     variables = control_inputs_variables()
     by_name = {v["name"]: v for v in variables}
-    order = ["CoSimulation", "UnitDefinitions", "TypeDefinitions", "LogCategories",
-             "DefaultExperiment", "VendorAnnotations", "ModelVariables", "ModelStructure"]
 
     def insert(elem):
-        idx = order.index(elem.tag)
-        for i, child in enumerate(list(root)):
-            if child.tag in order and order.index(child.tag) > idx:
-                root.insert(i, elem)
-                return
-        root.append(elem)
+        insert_ordered(root, elem)
 
     for tag in ("UnitDefinitions", "DefaultExperiment"):
         old = root.find(tag)
@@ -340,20 +334,13 @@ def _patch_control_inputs(xml: bytes) -> bytes:
 
 def _rewrite_zip(path: Path, replace: dict) -> None:
     """Rewrite a zip with some members replaced (name -> bytes) or added."""
-    fd, tmp = tempfile.mkstemp(suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(path) as zin, \
-                zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
-            for info in zin.infolist():
-                if info.filename not in replace:
-                    zout.writestr(info, zin.read(info.filename))
-            for name, data in replace.items():
-                zout.writestr(name, data)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_path(path) as tmp, zipfile.ZipFile(path) as zin, \
+            zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            if info.filename not in replace:
+                zout.writestr(info, zin.read(info.filename))
+        for name, data in replace.items():
+            zout.writestr(name, data)
 
 
 def build_control_inputs(dist_dir: Path) -> Path:
@@ -463,21 +450,12 @@ def pack(case_name: str, ssp_dir: Path, helicopter_fmu: Path, control_fmu: Path,
     ci = _merged_set(set_name, f"{case_desc}; trim controls: the Helicopter FMU's "
                      f"calculated trim_* for this case", ci_parts)
     dest = Path(dest)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=".ssp", dir=dest.parent)
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("SystemStructure.ssd", ssd_bytes)
-            z.write(helicopter_fmu, f"resources/{HELICOPTER}.fmu")
-            z.write(control_fmu, f"resources/{CONTROL_INPUTS}.fmu")
-            z.writestr(f"resources/{HELICOPTER}.ssv", heli)
-            z.writestr(f"resources/{CONTROL_INPUTS}.ssv", ci)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, dest)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_path(dest) as tmp, zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", ssd_bytes)
+        z.write(helicopter_fmu, f"resources/{HELICOPTER}.fmu")
+        z.write(control_fmu, f"resources/{CONTROL_INPUTS}.fmu")
+        z.writestr(f"resources/{HELICOPTER}.ssv", heli)
+        z.writestr(f"resources/{CONTROL_INPUTS}.ssv", ci)
     return dest
 
 

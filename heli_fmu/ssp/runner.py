@@ -29,7 +29,6 @@ at interpreter exit; see README.md, "SSP system integration").
 
 from __future__ import annotations
 
-import csv
 import difflib
 import json
 import math
@@ -40,6 +39,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from .. import atomic
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -367,20 +368,8 @@ def run(path: str | os.PathLike, step_size: float | None = None,
 
 
 def write_csv(result: RunResult, path: str | os.PathLike) -> None:
-    """Atomic CSV: quoted header names, repr floats."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(result.columns)
-            for row in result.rows:
-                w.writerow([repr(float(v)) for v in row])
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Atomic CSV: header names, repr floats."""
+    atomic.write_csv(path, result.columns, result.rows)
 
 
 # --- CLI ---------------------------------------------------------------------------------
@@ -403,19 +392,9 @@ def cmd_ssp_run(args) -> int:
     os._exit(code)      # pythonfmu's library destructor can abort at a normal exit
 
 
-def _positive(text: str) -> float:
-    import argparse
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
-    return v
-
-
 def add_commands(sub) -> None:
     """Register ``ssp-run`` on the CLI's subparsers."""
+    from ..cli import _positive
     p = sub.add_parser("ssp-run", help="simulate an SSP archive with libcosim, to CSV")
     p.add_argument("archive", help="dist/<case>.ssp (or an SSP folder, or its .ssd)")
     p.add_argument("--output", required=True, help="CSV file")
