@@ -80,14 +80,20 @@ def accuracy(duration=5.0, candidates=CANDIDATE_STEPS_DEG, integrators=C.INTEGRA
 
 
 def native_rtf(step_deg, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
+    """Native wall time of the step response (outputs every 0.01 s), and of the whole job
+    the FMU does (trim, then the response); the model is built and its kernels loaded
+    beforehand, as in an FMU host process that has run once."""
     out = {}
     for inflow in inflows:
         model = HelicopterModel(inflow=inflow)
         op = model.trim()
         _collective_step(model, op, 0.05, step_deg, "rk4")      # compile outside the timing
-        t = _median_time(lambda: _collective_step(model, op, duration, step_deg, "rk4"),
-                         repeats)
-        out[inflow] = {"wall_s": t, "real_time_factor": duration / t}
+        t_run = _median_time(lambda: _collective_step(model, op, duration, step_deg, "rk4"),
+                             repeats)
+        t_job = _median_time(lambda: _collective_step(model, model.trim(), duration,
+                                                      step_deg, "rk4"), repeats)
+        out[inflow] = {"wall_s": t_run, "real_time_factor": duration / t_run,
+                       "trim_and_response_s": t_job}
     return out
 
 
@@ -143,12 +149,16 @@ def _worker(code, *args, env=None):
 
 
 def fmu_rtf(fmu, step_deg, native, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
+    """fmpy simulate_fmu of the same case at a 0.01 s communication step in a worker
+    process (FMU extracted once and run once before the timing): instantiate, initialise
+    (the FMU trims itself) and the response. The ratio is to the native trim and
+    response, the same job."""
     out = {}
     for inflow in inflows:
         t = _worker(_FMU_WORKER, fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
                     repeats)
         out[inflow] = {"wall_s": t, "real_time_factor": duration / t,
-                       "ratio_fmu_to_native": t / native[inflow]["wall_s"]}
+                       "ratio_fmu_to_native": t / native[inflow]["trim_and_response_s"]}
     return out
 
 
@@ -203,6 +213,8 @@ def format_table(r: dict) -> str:
         lines.append(f"accuracy {integ:5s}: coarsest azimuth step within 1 % of the 0.1 deg "
                      f"reference: {a['coarsest_accurate_step_deg']} deg")
     lines.append("")
+    lines.append("native: the response alone; fmu: instantiate, trim and response, and its "
+                 "ratio to native trim + response")
     lines.append(f"{'run':28s} {'inflow':14s} {'step deg':>8s} {'wall s':>8s} {'x real time':>11s}"
                  f" {'FMU/native':>10s}")
     for where in ("native", "fmu"):

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .conventions import (EULER, IAZIMUTH, IBETA, IBETA_DOT, ILAMBDA, IP, IQ, IR, ITHETA,
+from .conventions import (EULER, IAZIMUTH, IBETA, ILAMBDA, IP, IQ, IR, ITHETA,
                           IU, IV, IW, N_AUX, N_BLADES, N_STATES, DYNAMIC)
 from .dynamics import derivatives
 from .jit import njit

@@ -15,7 +15,6 @@ pythonfmu 0.7.0 can corrupt the heap at process exit.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import math

@@ -66,7 +66,8 @@ class HelicopterAdapter(Fmi2Slave):
         self._built_from = None       # the parameter values the model was built from
         self._input_errors = {}       # input name -> message, while a bad value is held
         self._diverged = None         # message once the state left its bounds
-        self._outputs_stale = False   # an input changed since the outputs were computed
+        self._outputs_stale = False   # an input changed since the controls were applied
+        self._out = None              # outputs (conventions.OUTPUT_NAMES) once initialised
         for v in I.VARIABLES:
             self.register_variable(self._scalar_variable(v))
         self._log(f"{self.package_origin}", Fmi2Status.ok, category="logAll")
@@ -78,7 +79,7 @@ class HelicopterAdapter(Fmi2Slave):
                   variability=getattr(Fmi2Variability, v.variability),
                   description=v.description, getter=lambda n=v.name: self._values[n])
         if v.causality == I.OUTPUT:
-            kw["getter"] = lambda n=v.name: self._output(n)
+            kw["getter"] = lambda n=v.name, i=C.OUTPUT_NAMES.index(v.name): self._output(n, i)
         if v.initial is not None:
             kw["initial"] = getattr(Fmi2Initial, v.initial)
         if v.causality == I.INPUT:
@@ -177,18 +178,23 @@ class HelicopterAdapter(Fmi2Slave):
         return self._sim.trim_controls + u if self._values["inputs_are_offsets"] else u
 
     def _update_outputs(self) -> None:
-        for name, x in zip(C.OUTPUT_NAMES, self._sim.outputs()):
-            self._values[name] = float(x)
-        self._outputs_stale = False
+        self._out = self._sim.outputs()
 
-    def _output(self, name: str) -> float:
+    def _apply_inputs(self) -> None:
+        """Give the simulator the controls of the current inputs, if they changed."""
+        if self._outputs_stale:
+            self._sim.set_controls(self._controls())
+            self._outputs_stale = False
+
+    def _output(self, name: str, index: int) -> float:
         """An output for the current inputs: C_T and the inflow in use feed through from
         the controls, so a new input value shows at once (same state, new controls)."""
-        if self._outputs_stale and self._sim is not None and not self._input_errors \
-                and self._diverged is None:
-            self._sim.set_controls(self._controls())
+        if self._sim is None:
+            return self._values[name]
+        if self._outputs_stale and not self._input_errors and self._diverged is None:
+            self._apply_inputs()
             self._update_outputs()
-        return self._values[name]
+        return float(self._out[index])
 
     # -------------------------------------------------------------- stepping
     def do_step(self, current_time, step_size):
@@ -203,7 +209,7 @@ class HelicopterAdapter(Fmi2Slave):
             self._log(f"do_step at t = {current_time:.6g} s refused: "
                       + "; ".join(self._input_errors.values()), Fmi2Status.discard)
             return False
-        self._sim.set_controls(self._controls())
+        self._apply_inputs()
         try:
             self._sim.advance(step_size)
         except SimulationDiverged as exc:
@@ -233,6 +239,7 @@ class HelicopterAdapter(Fmi2Slave):
             "input_errors": dict(self._input_errors),
             "diverged": self._diverged,
             "outputs_stale": self._outputs_stale,
+            "outputs": None if self._out is None else self._out.tolist(),
         }
 
     def _set_fmu_state(self, state):
@@ -249,6 +256,7 @@ class HelicopterAdapter(Fmi2Slave):
         self._input_errors = dict(state["input_errors"])
         self._diverged = state["diverged"]
         self._outputs_stale = state["outputs_stale"]
+        self._out = None if state["outputs"] is None else np.array(state["outputs"])
 
     def _rebuild(self, values, built_from, trim) -> None:
         """Model and simulator from a saved state, without trimming again."""

@@ -6,7 +6,6 @@ slopes and air density open; docs/parameters.md), and the hover eigenvalue struc
 the roll subsidence within 25 %.
 """
 
-import math
 import tomllib
 from importlib import resources
 
