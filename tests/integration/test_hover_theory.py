@@ -41,3 +41,19 @@ def test_untrimmable_condition_names_the_residual():
     heavy = load_helicopter().replace({"body.mass": 60000.0})
     with pytest.raises(TrimError, match=r"largest residual \w+_dot = "):
         HelicopterModel(heavy, inflow="drees").trim()
+
+
+@pytest.mark.parametrize("inflow", ["uniform", "drees", "updated_drees", "dynamic"])
+@pytest.mark.parametrize("mu", [0.0, 0.1])
+def test_clockwise_rotor_trims_as_the_mirror_image(inflow, mu):
+    """A clockwise rotor (tail rotor thrust to the left) is the mirror image in the
+    x-z plane: the same controls (azimuth runs with the rotation) and pitch attitude,
+    the opposite bank."""
+    from heli_fmu.model import HelicopterModel
+    from heli_fmu.trim import FlightCondition
+    h = load_helicopter()
+    ccw = HelicopterModel(h, inflow).trim(FlightCondition(mu))
+    cw = HelicopterModel(h.replace({"main_rotor.rotation": -1}), inflow).trim(FlightCondition(mu))
+    assert max(abs(ccw.controls - cw.controls)) < 1e-8
+    assert cw.theta == pytest.approx(ccw.theta, abs=1e-8)
+    assert cw.phi == pytest.approx(-ccw.phi, abs=1e-8)
