@@ -42,7 +42,8 @@ assert all(tuple(i[0] for i in ENUMERATIONS[t]) == ENUM_NAMES[t] for t in ENUMER
 #: unit definitions: base-unit exponents and display units (factor: display = factor * SI)
 UNITS: dict[str, dict[str, Any]] = {
     "rad": {"base": {"rad": 1}, "display": {"deg": 180.0 / math.pi}},
-    "rad/s": {"base": {"rad": 1, "s": -1}, "display": {"deg/s": 180.0 / math.pi}},
+    "rad/s": {"base": {"rad": 1, "s": -1},
+              "display": {"deg/s": 180.0 / math.pi, "rpm": 30.0 / math.pi}},
     "1/rad": {"base": {"rad": -1}},
     "m": {"base": {"m": 1}},
     "m2": {"base": {"m": 2}},
@@ -72,10 +73,11 @@ class Variable:
     min: float | int | None = None
     max: float | int | None = None
     declared_type: str | None = None      # the enumeration type of an Enumeration
+    display: str | None = None            # display unit other than DISPLAY[unit]
 
     @property
     def display_unit(self) -> str | None:
-        return DISPLAY.get(self.unit)
+        return self.display or DISPLAY.get(self.unit)
 
     @property
     def variability(self) -> str:
@@ -148,7 +150,8 @@ def _helicopter_parameters() -> list[Variable]:
                             start=int(paper[name]) if is_int else float(paper[name]),
                             unit=_unit(info["unit"]),
                             min=None if lo is None else (int(lo) if is_int else float(lo)),
-                            max=None if hi is None else (int(hi) if is_int else float(hi))))
+                            max=None if hi is None else (int(hi) if is_int else float(hi)),
+                            display="rpm" if name.endswith(".angular_speed") else None))
     return out
 
 
