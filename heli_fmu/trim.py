@@ -24,6 +24,9 @@ from .integrators import periodic_solution
 
 STEPS_PER_REV = 72            # 5 deg azimuth, as in the paper
 INNER_TOLERANCE = 1e-11       # rad (flap) and inflow units, revolution to revolution
+#: inner tolerance of the Jacobian's columns: 1e-5 perturbations, so 1e-9 leaves the
+#: derivatives good to 1e-4, plenty for Newton-Raphson/Broyden
+JACOBIAN_INNER_TOLERANCE = 1e-9
 MAX_INNER_REVS = 400
 MAX_ITERATIONS = 40
 #: convergence of the outer loop: accelerations (m/s^2 and rad/s^2) and lambda_0
@@ -130,14 +133,14 @@ class Trimmer:
             self.set_inflow(x, y[6])
         return x
 
-    def residual(self, y, cond, rotor_from):
+    def residual(self, y, cond, rotor_from, tolerance=INNER_TOLERANCE):
         """(residual vector, state with converged rotor, mean aux)."""
         x = self.state(y, cond, rotor_from)
         xdot = np.zeros(C.N_STATES)
         aux = np.zeros(C.N_AUX)
-        revs, err = periodic_solution(x, y[:4], self.p.record, STEPS_PER_REV, INNER_TOLERANCE,
+        revs, err = periodic_solution(x, y[:4], self.p.record, STEPS_PER_REV, tolerance,
                                       MAX_INNER_REVS, xdot, aux)
-        if not err < 1e3 * INNER_TOLERANCE:
+        if not err < 1e3 * tolerance:
             raise TrimError(f"inner periodic loop did not converge in {revs} revolutions "
                             f"(revolution-to-revolution difference {err:.3g})")
         res = np.empty(self.n)
@@ -164,30 +167,34 @@ class Trimmer:
         self.x_rotor = x
         return np.array(y)
 
-    def jacobian(self, y, res, cond, x) -> np.ndarray:
+    def jacobian(self, y, res, cond, x):
         """Forward-difference Jacobian of the residuals, each column from an inner loop
-        started at the converged rotor state x."""
+        started at the converged rotor state x; also the sensitivity of that converged
+        state to the trim variables, which predicts where the next inner loop starts."""
         J = np.empty((self.n, self.n))
+        S = np.empty((C.N_STATES, self.n))
         for j in range(self.n):
             d = 1e-6 if j == 6 else 1e-5
             yj = y.copy()
             yj[j] += d
-            rj, _, _ = self.residual(yj, cond, x)
+            rj, xj, _ = self.residual(yj, cond, x, JACOBIAN_INNER_TOLERANCE)
             J[:, j] = (rj - res) / d
-        return J
+            S[:, j] = (xj - x) / d
+        return J, S
 
     def solve(self, cond: FlightCondition) -> "OperatingPoint":
         """Newton-Raphson with a forward-difference Jacobian, updated by Broyden's rank-one
         formula between iterations and recomputed when a step fails to reduce the
-        residual; each step is halved until the residual decreases."""
+        residual; each step is halved until the residual decreases. Each inner loop
+        starts from the converged rotor state moved by its sensitivity to the step."""
         y = self.initial_guess(cond)
         res, x, aux = self.residual(y, cond, self.x_rotor)
         self.x_rotor = x
         norm = np.max(np.abs(res))
-        J, fresh = None, False
+        J, S, fresh = None, None, False
         for it in range(1, MAX_ITERATIONS + 1):
             if J is None:
-                J, fresh = self.jacobian(y, res, cond, x), True
+                (J, S), fresh = self.jacobian(y, res, cond, x), True
             try:
                 dy = np.linalg.solve(J, -res)
             except np.linalg.LinAlgError:
@@ -196,7 +203,7 @@ class Trimmer:
             for _ in range(12):
                 y_new = y + step * dy
                 try:
-                    r_new, x_new, aux_new = self.residual(y_new, cond, x)
+                    r_new, x_new, aux_new = self.residual(y_new, cond, x + S @ (step * dy))
                     n_new = np.max(np.abs(r_new))
                 except TrimError:
                     n_new = np.inf
