@@ -33,7 +33,7 @@ from .rotor.flapping import blade_frame, blade_inertia, element_velocity
 from .rotor.tail_rotor import tail_rotor_thrust
 from .vec3 import add, cross, dot, rot_y, scale
 
-TWO_PI = 2.0 * math.pi
+assert N_BLADES == 4, "the blade loops step a quarter turn from blade to blade"
 
 
 @njit
@@ -47,8 +47,8 @@ def hub_kinematics(x, p):
     omega_b = (x[IP], x[IQ], x[IR])
     h = (p.hub_x, p.hub_y, p.hub_z)
     v_hub_b = add(v_b, cross(omega_b, h))
-    v_hub_h = rot_y(-p.shaft_tilt, v_hub_b)
-    omega_h = rot_y(-p.shaft_tilt, omega_b)
+    v_hub_h = rot_y(p.tilt_c, -p.tilt_s, v_hub_b)
+    omega_h = rot_y(p.tilt_c, -p.tilt_s, omega_b)
     tip = p.Omega * p.R
     mu, cw, sw = wind_axes(v_hub_h[0] / tip, v_hub_h[1] / tip, p.rotation)
     mu_z = -v_hub_h[2] / tip
@@ -63,16 +63,17 @@ def thrust_affine(x, controls, p, v_hub_h, omega_h, cw, sw):
     T_u = 0.0
     T_c = 0.0
     T_s = 0.0
+    ca = math.cos(x[IAZIMUTH])
+    sa = math.sin(x[IAZIMUTH])
     for k in range(N_BLADES):
-        az = x[IAZIMUTH] + TWO_PI * k / N_BLADES
+        if k > 0:                      # the next blade, a quarter turn on
+            ca, sa = -sa, ca
         beta = x[IBETA + k]
-        e_r, e_t, e_b, e_n, n = blade_frame(az, beta, p.rotation)
-        V0, V1 = element_velocity(p, e_r, e_t, e_b, e_n, beta, x[IBETA_DOT + k], omega_h,
-                                  v_hub_h)
-        ca = math.cos(az)
-        sa = math.sin(az)
-        theta_ref = controls[0] + controls[1] * ca + controls[2] * sa
         cb = math.cos(beta)
+        e_r, e_t, e_b, e_n, n = blade_frame(ca, sa, cb, math.sin(beta), p.rotation)
+        V0, V1 = element_velocity(p, e_r, e_t, e_b, e_n, cb, x[IBETA_DOT + k], omega_h,
+                                  v_hub_h)
+        theta_ref = controls[0] + controls[1] * ca + controls[2] * sa
         s_fn, s_ft, s_rfn, s_rft, t_lam, t_lam_r = blade_aero(
             p, e_t, e_n, cb, V0, V1, theta_ref, 0.0, 0.0, 0.0, ca, sa)
         T0 += cb * s_fn
@@ -134,41 +135,47 @@ def derivatives(x, controls, p, frozen, xdot, aux, wk):
     M_R = (0.0, 0.0, 0.0)
     M_aero = (0.0, 0.0, 0.0)
     thrust = 0.0
+    ca = math.cos(x[IAZIMUTH])
+    sa = math.sin(x[IAZIMUTH])
     for k in range(N_BLADES):
-        az = x[IAZIMUTH] + TWO_PI * k / N_BLADES
+        if k > 0:                      # the next blade, a quarter turn on
+            ca, sa = -sa, ca
         beta = x[IBETA + k]
         beta_dot = x[IBETA_DOT + k]
-        e_r, e_t, e_b, e_n, n = blade_frame(az, beta, p.rotation)
-        V0, V1 = element_velocity(p, e_r, e_t, e_b, e_n, beta, beta_dot, omega_h, v_hub_h)
-        ca = math.cos(az)
-        sa = math.sin(az)
         cb = math.cos(beta)
+        sb = math.sin(beta)
+        e_r, e_t, e_b, e_n, n = blade_frame(ca, sa, cb, sb, p.rotation)
+        V0, V1 = element_velocity(p, e_r, e_t, e_b, e_n, cb, beta_dot, omega_h, v_hub_h)
         theta_ref = controls[0] + controls[1] * ca + controls[2] * sa
         s_fn, s_ft, s_rfn, s_rft, t_lam, t_lam_r = blade_aero(
             p, e_t, e_n, cb, V0, V1, theta_ref, lam0, lam1c, lam1s, ca, sa)
         F_aero = add(scale(s_fn, e_n), scale(s_ft, e_t))
         s_h = scale(p.e_R, e_r)
         M_hub = add(cross(s_h, F_aero), add(scale(s_rfn, n), scale(s_rft, cross(e_b, e_t))))
-        f_inertia, c, F0, M0 = blade_inertia(p, e_r, e_t, e_b, e_n, n, beta, beta_dot, omega_h)
+        f_inertia, c, F0, M0 = blade_inertia(p, e_r, e_t, e_b, e_n, n, cb, sb, beta_dot,
+                                             omega_h)
         thrust += cb * s_fn
         M_aero = add(M_aero, M_hub)
         F_R = add(F_R, add(F_aero, F0))
         M_R = add(M_R, add(M_hub, M0))
-        wk[k, 0] = s_rfn - p.K_beta * beta + f_inertia    # I_beta beta'' + c n.omega' = this
-        wk[k, 1] = c
-        wk[k, 2] = n[0]
-        wk[k, 3] = n[1]
-        wk[k, 4] = n[2]
-        wk[k, 5] = e_n[0]
-        wk[k, 6] = e_n[1]
-        wk[k, 7] = e_n[2]
+        # flap equation I_beta beta'' + c_k . omega' = wk[k, 0]; in body axes, the blade
+        # adds -q_k beta'' to the hub force and -c_k beta'' to the hub moment
+        c_k = rot_y(p.tilt_c, p.tilt_s, scale(c, n))
+        q_k = rot_y(p.tilt_c, p.tilt_s, scale(p.S_beta, e_n))
+        wk[k, 0] = s_rfn - p.K_beta * beta + f_inertia
+        wk[k, 1] = c_k[0]
+        wk[k, 2] = c_k[1]
+        wk[k, 3] = c_k[2]
+        wk[k, 4] = q_k[0]
+        wk[k, 5] = q_k[1]
+        wk[k, 6] = q_k[2]
     C_T = thrust / norm
     C_L = M_aero[0] / (norm * p.R)
     C_M = M_aero[1] / (norm * p.R)
     # --- rotor loads to body axes about the CG --------------------------------------
     h = (p.hub_x, p.hub_y, p.hub_z)
-    F_Rb = rot_y(p.shaft_tilt, F_R)
-    M_Rb = add(rot_y(p.shaft_tilt, M_R), cross(h, F_Rb))
+    F_Rb = rot_y(p.tilt_c, p.tilt_s, F_R)
+    M_Rb = add(rot_y(p.tilt_c, p.tilt_s, M_R), cross(h, F_Rb))
     v_b = (x[IU], x[IV], x[IW])
     omega_b = (x[IP], x[IQ], x[IR])
     # --- tail rotor, fuselage, stabilisers ------------------------------------------
@@ -187,10 +194,8 @@ def derivatives(x, controls, p, frozen, xdot, aux, wk):
     J20, J21, J22 = -p.Ixz, 0.0, p.Izz
     b = add(G, M)
     for k in range(N_BLADES):
-        c_k = rot_y(p.shaft_tilt, (wk[k, 1] * wk[k, 2], wk[k, 1] * wk[k, 3],
-                                   wk[k, 1] * wk[k, 4]))
-        q_k = rot_y(p.shaft_tilt, (p.S_beta * wk[k, 5], p.S_beta * wk[k, 6],
-                                   p.S_beta * wk[k, 7]))
+        c_k = (wk[k, 1], wk[k, 2], wk[k, 3])
+        q_k = (wk[k, 4], wk[k, 5], wk[k, 6])
         g_k = add(c_k, cross(h, q_k))    # body moment about the CG is -g_k beta''
         f_k = wk[k, 0] / p.I_beta
         b = add(b, scale(-f_k, g_k))
@@ -208,10 +213,8 @@ def derivatives(x, controls, p, frozen, xdot, aux, wk):
     dp, dq, dr = solve3(J00, J01, J02, J10, J11, J12, J20, J21, J22, b[0], b[1], b[2])
     omega_dot = (dp, dq, dr)
     for k in range(N_BLADES):
-        c_k = rot_y(p.shaft_tilt, (wk[k, 1] * wk[k, 2], wk[k, 1] * wk[k, 3],
-                                   wk[k, 1] * wk[k, 4]))
-        q_k = rot_y(p.shaft_tilt, (p.S_beta * wk[k, 5], p.S_beta * wk[k, 6],
-                                   p.S_beta * wk[k, 7]))
+        c_k = (wk[k, 1], wk[k, 2], wk[k, 3])
+        q_k = (wk[k, 4], wk[k, 5], wk[k, 6])
         coupling = 0.0 if frozen else dot(c_k, omega_dot)
         beta_ddot = (wk[k, 0] - coupling) / p.I_beta
         F = add(F, scale(-beta_ddot, q_k))

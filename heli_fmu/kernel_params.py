@@ -49,6 +49,8 @@ class KernelParams(NamedTuple):
     hub_y: float
     hub_z: float
     shaft_tilt: float
+    tilt_c: float       # cos(shaft_tilt)
+    tilt_s: float       # sin(shaft_tilt)
     rotation: float     # +1 counter-clockwise, -1 clockwise (seen from above)
     norm_force: float   # rho A (Omega R)^2
     r_bar: np.ndarray   # Gauss stations, fraction of R
@@ -123,6 +125,7 @@ def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATION
         e_R=mr.hinge_offset * mr.radius, m_b=mr.blade_mass, S_beta=mr.flap_static_moment,
         I_beta=mr.flap_inertia, K_beta=mr.flap_spring, cd0=mr.profile_drag,
         hub_x=mr.hub_x, hub_y=mr.hub_y, hub_z=mr.hub_z, shaft_tilt=mr.shaft_tilt,
+        tilt_c=math.cos(mr.shaft_tilt), tilt_s=math.sin(mr.shaft_tilt),
         rotation=float(mr.rotation),
         norm_force=heli.atmosphere.density * mr.disc_area * mr.tip_speed ** 2,
         r_bar=np.ascontiguousarray(r_bar), dr=np.ascontiguousarray(dr),

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from .jit import njit
 
 
@@ -39,7 +37,7 @@ def cross(a, b):
 
 
 @njit
-def rot_y(angle, a):
-    """Components in axes turned by +angle about y (used for the shaft tilt)."""
-    c, s = math.cos(angle), math.sin(angle)
+def rot_y(c, s, a):
+    """Components in axes turned about y by the angle with cosine c and sine s (the shaft
+    tilt: body to hub axes with s = -sin(tilt), hub to body with s = +sin(tilt))."""
     return (c * a[0] - s * a[2], a[1], s * a[0] + c * a[2])

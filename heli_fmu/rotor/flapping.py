@@ -27,19 +27,15 @@ inertia (eq. 6-7).
 
 from __future__ import annotations
 
-import math
 
 from ..jit import njit
 from ..vec3 import add, axpy, cross, dot, scale
 
 
 @njit
-def blade_frame(azimuth, beta, rotation):
-    """Unit vectors (e_r, e_t, e_b, e_n, n) of a blade, hub axes."""
-    ca = math.cos(azimuth)
-    sa = math.sin(azimuth)
-    cb = math.cos(beta)
-    sb = math.sin(beta)
+def blade_frame(ca, sa, cb, sb, rotation):
+    """Unit vectors (e_r, e_t, e_b, e_n, n) of a blade, hub axes, from the cosine and
+    sine of its azimuth (ca, sa) and flap angle (cb, sb)."""
     e_r = (-ca, rotation * sa, 0.0)
     e_t = (sa, rotation * ca, 0.0)
     e_b = (cb * e_r[0], cb * e_r[1], -sb)
@@ -49,17 +45,18 @@ def blade_frame(azimuth, beta, rotation):
 
 
 @njit
-def element_velocity(p, e_r, e_t, e_b, e_n, beta, beta_dot, omega_h, v_hub_h):
-    """Velocity of the element at rho from the hinge is V0 + rho V1 (m/s, hub axes)."""
+def element_velocity(p, e_r, e_t, e_b, e_n, cb, beta_dot, omega_h, v_hub_h):
+    """Velocity of the element at rho from the hinge is V0 + rho V1 (m/s, hub axes);
+    cb = cos(beta)."""
     s_h = scale(p.e_R, e_r)
     V0 = add(add(v_hub_h, cross(omega_h, s_h)), scale(p.e_R * p.Omega, e_t))
-    rel1 = axpy(p.Omega * math.cos(beta), e_t, scale(beta_dot, e_n))
+    rel1 = axpy(p.Omega * cb, e_t, scale(beta_dot, e_n))
     V1 = add(cross(omega_h, e_b), rel1)
     return V0, V1
 
 
 @njit
-def blade_inertia(p, e_r, e_t, e_b, e_n, n, beta, beta_dot, omega_h):
+def blade_inertia(p, e_r, e_t, e_b, e_n, n, cb, sb, beta_dot, omega_h):
     """Inertial terms of one blade.
 
     Returns:
@@ -71,8 +68,6 @@ def blade_inertia(p, e_r, e_t, e_b, e_n, n, beta, beta_dot, omega_h):
             -S_beta e_n beta'' to the force and -c n beta'' to the moment.
     """
     Om = p.Omega
-    cb = math.cos(beta)
-    sb = math.sin(beta)
     s_h = scale(p.e_R, e_r)
     v_rel0 = scale(p.e_R * Om, e_t)
     v_rel1 = axpy(Om * cb, e_t, scale(beta_dot, e_n))
