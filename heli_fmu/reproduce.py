@@ -43,20 +43,12 @@ from . import conventions as C
 from .atomic import atomic_path
 from .model import HelicopterModel
 from .simulate import SimulationDiverged, Step, time_step
+from .studies import (AZIMUTH_STEP_DEG, AZIMUTH_STEPS_DEG, COMPARED_INFLOWS, CYCLIC_MUS,
+                      DURATION, SCALES, STEP_DEG, STEP_TIME, TABLE4_MU, TURN_MU,
+                      TURN_RATE_DEG_S, TURN_STEP_DEG)
 from .trim import FlightCondition, TrimError
 
-SCALES = (1.0, 0.5, 0.1, 0.01, 0.001, 0.0001)       # Table 3, x baseline perturbation
-AZIMUTH_STEPS_DEG = (5.0, 3.0, 1.0, 0.5, 0.2)        # section 4.2
 INTEGRATORS = ("euler", "rk4")
-TABLE4_MU = 0.05
-CYCLIC_MUS = (0.1, 0.3)                              # Figures 11 and 12
-TURN_MU = 0.2                                        # Figures 13 and 14
-TURN_RATE_DEG_S = 23.4
-TURN_STEP_DEG = 5.0
-STEP_DEG = 1.0                                       # size of the 1 deg control steps
-STEP_TIME = 0.5                                      # s
-DURATION = 5.0                                       # s
-AZIMUTH_STEP_DEG = 0.5                               # the paper's choice after section 4.2
 OUTPUT_AZIMUTH_DEG = 15.0                            # output spacing, as an azimuth
 
 QUICK_SCALES = (1.0, 0.1)
@@ -468,7 +460,7 @@ def study_cyclic(ctx: Context, control: str, name: str, title: str) -> dict:
     groups, finals = {}, {}
     for mu in CYCLIC_MUS:
         curves = []
-        for inflow in ("updated_drees", "dynamic"):
+        for inflow in COMPARED_INFLOWS:
             r = step_run(ctx, study, inflow, trim(ctx, study, inflow, mu), control, STEP_DEG)
             if r is not None:
                 curves.append(Curve(inflow.replace("_", " "), r))
@@ -502,7 +494,7 @@ def study_turn(ctx: Context, direction: str, name: str) -> dict:
     rate, size = sign * TURN_RATE_DEG_S, sign * TURN_STEP_DEG
     study = name.removesuffix(".png")
     curves, trims = [], {}
-    for inflow in ("updated_drees", "dynamic"):
+    for inflow in COMPARED_INFLOWS:
         op = trim(ctx, study, inflow, TURN_MU, rate)
         trims[inflow] = None if op is None else op.as_dict()
         r = step_run(ctx, study, inflow, op, "theta_1c", size)

@@ -2,8 +2,8 @@
 
 Every ``ssp/cases/<name>.ssv`` file and every ``dist/<name>.ssp`` archive is generated
 from ``CASES``; the tests run the same list. The numbers (step size and time, advance
-ratios, turn rate, durations, azimuth step) are those of ``heli_fmu.reproduce``, which
-draws the paper's figures natively; nothing is typed twice.
+ratios, turn rate, durations, azimuth step) are those of ``heli_fmu.studies``, which
+``heli_fmu.reproduce`` uses to draw the paper's figures natively; nothing is typed twice.
 
 A case is one helicopter configuration (the paper's, Tables 1-2, ``ssp/helicopter.ssv``)
 plus a flight condition (inflow model, advance ratio, turn rate) and one pilot input
@@ -16,15 +16,12 @@ import math
 from dataclasses import dataclass
 
 from .. import conventions as C
-from ..reproduce import (AZIMUTH_STEP_DEG, CYCLIC_MUS, DURATION, STEP_DEG, STEP_TIME,
-                         TABLE4_MU, TURN_MU, TURN_RATE_DEG_S, TURN_STEP_DEG)
+from ..studies import (AZIMUTH_STEP_DEG, COMPARED_INFLOWS, CYCLIC_MUS, DURATION, STEP_DEG,
+                       STEP_TIME, TABLE4_MU, TURN_MU, TURN_RATE_DEG_S, TURN_STEP_DEG)
 
 #: ControlInputs ``input_kind`` values (a plain FMI Integer, see control_inputs_fmu)
 INPUT_KINDS = ("none", "step", "doublet", "3211")
 
-#: the two inflow models the paper compares in Figures 11-14 (as reproduce.study_cyclic
-#: and reproduce.study_turn)
-COMPARED_INFLOWS = ("updated_drees", "dynamic")
 
 
 @dataclass(frozen=True)
@@ -108,7 +105,7 @@ def _cases() -> tuple:
                                 f"mu = {mu}, {inflow} inflow, {STEP_DEG:g} deg {what} "
                                 f"cyclic step", inflow, mu, 0.0, control, step))
     # The paper's text: +5 deg lateral cyclic in the right turn, -5 deg in the left turn
-    # (its captions say +5 deg for both; reproduce.study_turn follows the text too).
+    # (its captions say +5 deg for both; heli-fmu reproduce follows the text too).
     for fig, direction, sign in (("fig13", "left", -1.0), ("fig14", "right", 1.0)):
         for inflow in COMPARED_INFLOWS:
             out.append(Case(f"{fig}_{direction}_turn_recovery_{inflow}", f"Fig. {fig[3:]}",
