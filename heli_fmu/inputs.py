@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 
 from . import conventions as C
 
@@ -38,53 +37,56 @@ class Step:
 
 
 @dataclass(frozen=True)
-class Doublet:
-    """+size for width seconds from time, then -size for width seconds."""
+class _PulseTrain:
+    """Pulses of alternating sign, ``PULSES`` = (length in widths, sign) each, starting at
+    time with +size."""
 
     control: str
     size: float
     time: float = 0.0
     width: float = 1.0
+    PULSES = ()
+    NAME = ""
 
     def __post_init__(self):
         _check_input(self.control, self.size, self.time)
         if not (math.isfinite(self.width) and self.width > 0):
-            raise ValueError(f"doublet width must be positive, got {self.width!r}")
+            raise ValueError(f"{self.NAME} width must be positive, got {self.width!r}")
+
+    def _edges(self) -> list:
+        edges = [0.0]
+        for length, _ in self.PULSES:
+            edges.append(edges[-1] + length * self.width)
+        return edges
 
     def value(self, t: float) -> float:
         tau = t - self.time + 1e-9
-        if tau < 0 or tau >= 2 * self.width:
-            return 0.0
-        return self.size if tau < self.width else -self.size
-
-    def change_times(self) -> tuple:
-        return (self.time, self.time + self.width, self.time + 2 * self.width)
-
-
-@dataclass(frozen=True)
-class Multistep3211:
-    """3-2-1-1: +size, -size, +size, -size for 3, 2, 1, 1 times width seconds."""
-
-    control: str
-    size: float
-    time: float = 0.0
-    width: float = 0.5
-
-    def __post_init__(self):
-        _check_input(self.control, self.size, self.time)
-        if not (math.isfinite(self.width) and self.width > 0):
-            raise ValueError(f"3-2-1-1 width must be positive, got {self.width!r}")
-
-    def value(self, t: float) -> float:
-        tau = t - self.time + 1e-9
-        edges = np.cumsum([0, 3, 2, 1, 1]) * self.width
-        for i in range(4):
-            if edges[i] <= tau < edges[i + 1]:
-                return self.size if i % 2 == 0 else -self.size
+        edges = self._edges()
+        for (_, sign), lo, hi in zip(self.PULSES, edges, edges[1:]):
+            if lo <= tau < hi:
+                return sign * self.size
         return 0.0
 
     def change_times(self) -> tuple:
-        return tuple(self.time + e * self.width for e in (0, 3, 5, 6, 7))
+        return tuple(self.time + e for e in self._edges())
+
+
+@dataclass(frozen=True)
+class Doublet(_PulseTrain):
+    """+size for width seconds from time, then -size for width seconds."""
+
+    width: float = 1.0
+    PULSES = ((1, 1.0), (1, -1.0))
+    NAME = "doublet"
+
+
+@dataclass(frozen=True)
+class Multistep3211(_PulseTrain):
+    """3-2-1-1: +size, -size, +size, -size for 3, 2, 1, 1 times width seconds."""
+
+    width: float = 0.5
+    PULSES = ((3, 1.0), (2, -1.0), (1, 1.0), (1, -1.0))
+    NAME = "3-2-1-1"
 
 
 def _check_input(control, size, time):
