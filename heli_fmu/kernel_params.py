@@ -138,11 +138,3 @@ def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATION
         inflow=int(inflow),
     )
     return p._replace(record=record(p))
-
-
-def tip_speed(p: KernelParams) -> float:
-    return p.Omega * p.R
-
-
-def revolution_time(p: KernelParams) -> float:
-    return 2.0 * math.pi / p.Omega

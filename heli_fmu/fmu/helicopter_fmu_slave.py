@@ -12,11 +12,10 @@ Where ``heli_fmu`` comes from:
 * else the copy bundled in ``resources/heli_fmu`` is copied once to a stable per-user
   directory ``$HELI_FMU_CACHE_DIR`` or ``${XDG_CACHE_HOME:-~/.cache}/heli-fmu/<hash>/``
   (``<hash>``: content hash computed at build time, in ``resources/heli_fmu_bundle.json``),
-  with a fixed mtime on every file, and imported from there. numba keeps its compiled
-  kernels in ``__pycache__`` next to the sources (keyed on their content and the CPU);
-  the build ships those of its warm-up run, and hosts extract the FMU to a new
-  temporary directory each time, so a stable copy is what keeps kernels compiled on a
-  CPU the shipped ones do not fit;
+  and imported from there. numba keeps its compiled kernels in ``__pycache__`` next to
+  the sources (keyed on their content and the CPU); the build ships those of its warm-up
+  run, and hosts extract the FMU to a new temporary directory each time, so a stable
+  copy is what keeps kernels compiled on a CPU the shipped ones do not fit;
 * if that directory cannot be written, the resources copy is imported directly (the
   kernels then compile again in every new extraction directory).
 """
@@ -28,7 +27,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-FIXED_MTIME = 946684800  # 2000-01-01T00:00:00Z: the same stamp for every cached copy
 
 
 def _cache_root() -> Path:
@@ -52,9 +50,6 @@ def _install_copy(resources: Path, digest: str) -> Path:
         # of its warm-up run, so the kernels need not compile on the same kind of CPU
         shutil.copytree(resources / "heli_fmu", tmp / "heli_fmu",
                         ignore=shutil.ignore_patterns("*.pyc"))
-        for dirpath, _, files in os.walk(tmp):
-            for f in files:
-                os.utime(os.path.join(dirpath, f), (FIXED_MTIME, FIXED_MTIME))
         try:
             os.rename(tmp, target)
         except OSError:

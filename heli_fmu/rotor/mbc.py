@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 
 from ..conventions import N_BLADES
 from ..jit import njit
@@ -44,11 +43,3 @@ def from_mbc(mbc, azimuth, out):
         az = azimuth + 2.0 * math.pi * k / N_BLADES
         sign = -1.0 if k % 2 == 0 else 1.0
         out[k] = mbc[0] + mbc[1] * math.cos(az) + mbc[2] * math.sin(az) + mbc[3] * sign
-
-
-def mbc_history(beta: np.ndarray, azimuth: np.ndarray) -> np.ndarray:
-    """(n, 4) blade flap histories at blade-1 azimuths (n,) -> (n, 4) multi-blade coordinates."""
-    out = np.empty((len(azimuth), 4))
-    for i in range(len(azimuth)):
-        to_mbc(np.ascontiguousarray(beta[i]), float(azimuth[i]), out[i])
-    return out
