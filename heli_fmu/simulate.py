@@ -90,10 +90,18 @@ class Simulator:
 
     def outputs(self) -> np.ndarray:
         """Outputs (conventions.OUTPUT_NAMES) for the current state and controls."""
+        self._fill_outputs()
+        return self._out.copy()
+
+    def output_list(self) -> list:
+        """The outputs as a list of floats."""
+        self._fill_outputs()
+        return self._out.tolist()
+
+    def _fill_outputs(self) -> None:
         if not self._out_valid:
             output_vector(self.x, self.controls, self.params.record, self._out)
             self._out_valid = True
-        return self._out.copy()
 
     def get_state(self) -> np.ndarray:
         """Everything that determines the future: state, controls, time."""

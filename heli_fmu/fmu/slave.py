@@ -17,12 +17,21 @@ Error semantics (pythonfmu 0.7.0 can only return OK, Discard or Fatal, never fmi
 * divergence (a state beyond the native model's bounds, e.g. |u| > 500 m/s): Discard
   and a log message; every further ``do_step`` is a Discard too.
 
-Nothing is stored at module level: two instances in one process are independent.
+Per communication step the adapter does the least it can: ``do_step`` applies the inputs
+only when one changed and calls the native step, and ``get_real`` reads the outputs from a
+list kept with the step (pythonfmu's generic version calls one getter per variable).
+
+Two instances in one process are independent. The one thing kept at module level is a
+small cache of built models (``HelicopterModel`` is read-only once built), keyed on the
+parameter values, so a reset or a new instance with the same parameters skips parsing the
+helicopter data again.
 """
 
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
+from operator import itemgetter
 
 import numpy as np
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
@@ -39,6 +48,48 @@ from . import interface as I
 
 _PYTHONFMU_TYPE = {I.REAL: Real, I.INTEGER: Integer, I.ENUMERATION: Integer, I.BOOLEAN: Boolean}
 _PARAMETERS = tuple(v.name for v in I.VARIABLES if v.causality == I.PARAMETER)
+#: value reference -> (name, output index or -1), for the Real variables only
+_REAL_SLOTS = {vr: (v.name, C.OUTPUT_NAMES.index(v.name) if v.causality == I.OUTPUT else -1)
+               for vr, v in enumerate(I.VARIABLES) if v.type == I.REAL}
+#: tuple of value references -> function picking them from the output list, or None when
+#: not all are outputs (hosts read the same list every step)
+_OUTPUT_PICKERS: dict = {}
+_MAX_PICKERS = 256
+_MODEL_CACHE: OrderedDict = OrderedDict()
+_MODEL_CACHE_SIZE = 8
+
+
+def _cached_model(inflow: str, values: dict) -> HelicopterModel:
+    """HelicopterModel for an inflow model and helicopter parameter values, built once per
+    distinct set (ConfigError for values the data check refuses)."""
+    key = (inflow, tuple(values[n] for n in I.HELICOPTER_PARAMETERS))
+    model = _MODEL_CACHE.get(key)
+    if model is None:
+        heli = load_helicopter().replace({n: values[n] for n in I.HELICOPTER_PARAMETERS})
+        model = HelicopterModel(heli, inflow=inflow)
+        _MODEL_CACHE[key] = model
+        if len(_MODEL_CACHE) > _MODEL_CACHE_SIZE:
+            _MODEL_CACHE.popitem(last=False)
+    else:
+        _MODEL_CACHE.move_to_end(key)
+    return model
+
+
+def _output_picker(vrs: tuple):
+    """Function of the output list giving the values of vrs, if all are outputs (else
+    None); remembered for the next call with the same references."""
+    idx = [_REAL_SLOTS[vr][1] if vr in _REAL_SLOTS else -1 for vr in vrs]
+    if not idx or min(idx) < 0:
+        pick = None
+    elif len(idx) == 1:
+        i = idx[0]
+        pick = lambda out: [out[i]]             # noqa: E731
+    else:
+        many = itemgetter(*idx)
+        pick = lambda out: list(many(out))     # noqa: E731
+    if len(_OUTPUT_PICKERS) < _MAX_PICKERS:
+        _OUTPUT_PICKERS[vrs] = pick
+    return pick
 
 
 class FMUParameterError(ValueError):
@@ -67,7 +118,8 @@ class HelicopterAdapter(Fmi2Slave):
         self._input_errors = {}       # input name -> message, while a bad value is held
         self._diverged = None         # message once the state left its bounds
         self._outputs_stale = False   # an input changed since the controls were applied
-        self._out = None              # outputs (conventions.OUTPUT_NAMES) once initialised
+        self._out = None              # outputs (conventions.OUTPUT_NAMES) once initialised,
+        #                               a list of floats
         for v in I.VARIABLES:
             self.register_variable(self._scalar_variable(v))
         self._log(f"{self.package_origin}", Fmi2Status.ok, category="logAll")
@@ -155,10 +207,10 @@ class HelicopterAdapter(Fmi2Slave):
                 f"azimuth_step must be between {MIN_AZIMUTH_STEP_DEG} and "
                 f"{MAX_AZIMUTH_STEP_DEG} deg, got {az!r} rad ({az_deg:g} deg)")
         try:
-            heli = load_helicopter().replace({n: vals[n] for n in I.HELICOPTER_PARAMETERS})
+            model = _cached_model(inflow, vals)
         except ConfigError as exc:
             raise FMUParameterError(str(exc)) from None
-        return HelicopterModel(heli, inflow=inflow), (az_deg, integrator)
+        return model, (az_deg, integrator)
 
     def _start(self, model, op, settings) -> None:
         try:
@@ -178,7 +230,7 @@ class HelicopterAdapter(Fmi2Slave):
         return self._sim.trim_controls + u if self._values["inputs_are_offsets"] else u
 
     def _update_outputs(self) -> None:
-        self._out = self._sim.outputs()
+        self._out = self._sim.output_list()
 
     def _apply_inputs(self) -> None:
         """Give the simulator the controls of the current inputs, if they changed."""
@@ -191,27 +243,46 @@ class HelicopterAdapter(Fmi2Slave):
         the controls, so a new input value shows at once (same state, new controls)."""
         if self._sim is None:
             return self._values[name]
+        self._refresh_outputs()
+        return self._out[index]
+
+    def _refresh_outputs(self) -> None:
         if self._outputs_stale and not self._input_errors and self._diverged is None:
             self._apply_inputs()
             self._update_outputs()
-        return float(self._out[index])
+
+    def get_real(self, vrs):
+        """pythonfmu's get_real (same values and errors) without a getter call per
+        variable: outputs come from the list kept with the step."""
+        if self._sim is not None:
+            key = tuple(vrs)
+            pick = _OUTPUT_PICKERS.get(key, False)
+            if pick is False:
+                pick = _output_picker(key)
+            if pick is not None:
+                self._refresh_outputs()
+                return pick(self._out)
+        vals = self._values
+        try:
+            slots = [_REAL_SLOTS[vr] for vr in vrs]
+        except KeyError as exc:
+            raise TypeError(f"Variable with valueReference={exc.args[0]} is not of type "
+                            f"Real!") from None
+        if self._sim is None:
+            return [float(vals[n]) for n, _ in slots]
+        self._refresh_outputs()
+        out = self._out
+        return [out[i] if i >= 0 else float(vals[n]) for n, i in slots]
 
     # -------------------------------------------------------------- stepping
     def do_step(self, current_time, step_size):
-        if self._sim is None:
-            self._log("do_step before initialisation", Fmi2Status.error)
-            return False
-        if self._diverged is not None:
-            self._log(f"do_step at t = {current_time:.6g} s refused: the simulation diverged "
-                      f"earlier ({self._diverged}); reset the instance", Fmi2Status.discard)
-            return False
-        if self._input_errors:
-            self._log(f"do_step at t = {current_time:.6g} s refused: "
-                      + "; ".join(self._input_errors.values()), Fmi2Status.discard)
-            return False
-        self._apply_inputs()
+        sim = self._sim
+        if sim is None or self._diverged is not None or self._input_errors:
+            return self._refuse_step(current_time)
+        if self._outputs_stale:
+            self._apply_inputs()
         try:
-            self._sim.advance(step_size)
+            sim.advance(step_size)
         except SimulationDiverged as exc:
             self._diverged = str(exc)
             self._log(f"simulation diverged in the step from t = {current_time:.6g} s: {exc}",
@@ -220,8 +291,21 @@ class HelicopterAdapter(Fmi2Slave):
         except ValueError as exc:
             self._log(f"do_step at t = {current_time:.6g} s refused: {exc}", Fmi2Status.discard)
             return False
-        self._update_outputs()
+        self._out = sim.output_list()
         return True
+
+    def _refuse_step(self, current_time) -> bool:
+        """Log why a step cannot be taken; False (pythonfmu: Discard)."""
+        if self._sim is None:
+            self._log("do_step before initialisation", Fmi2Status.error)
+            return False
+        if self._diverged is not None:
+            self._log(f"do_step at t = {current_time:.6g} s refused: the simulation diverged "
+                      f"earlier ({self._diverged}); reset the instance", Fmi2Status.discard)
+            return False
+        self._log(f"do_step at t = {current_time:.6g} s refused: "
+                  + "; ".join(self._input_errors.values()), Fmi2Status.discard)
+        return False
 
     # ----------------------------------------------------------- FMU state
     def _get_fmu_state(self):
@@ -239,7 +323,7 @@ class HelicopterAdapter(Fmi2Slave):
             "input_errors": dict(self._input_errors),
             "diverged": self._diverged,
             "outputs_stale": self._outputs_stale,
-            "outputs": None if self._out is None else self._out.tolist(),
+            "outputs": None if self._out is None else list(self._out),
         }
 
     def _set_fmu_state(self, state):
@@ -256,7 +340,7 @@ class HelicopterAdapter(Fmi2Slave):
         self._input_errors = dict(state["input_errors"])
         self._diverged = state["diverged"]
         self._outputs_stale = state["outputs_stale"]
-        self._out = None if state["outputs"] is None else np.array(state["outputs"])
+        self._out = None if state["outputs"] is None else list(state["outputs"])
 
     def _rebuild(self, values, built_from, trim) -> None:
         """Model and simulator from a saved state, without trimming again."""

@@ -62,6 +62,16 @@ def test_divergence_is_a_discard_with_a_message_and_stays_so(probe):
     assert "diverged earlier" in discards[1]
 
 
+def test_get_real_reads_every_real_and_refuses_other_types(probe):
+    r = probe["reads"]
+    assert r["before_init"] == [4500.0, 0.0, 0.0, 0.0]      # start values (Table 2 mass)
+    mass, theta_0, trim_theta_0 = r["after_init"]
+    assert mass == 4500.0 and theta_0 == 0.0 and 0.05 < trim_theta_0 < 0.3
+    assert r["wrong_type"] == FATAL               # pythonfmu's answer to a wrong type
+    fatal = [m for s, m in r["log"] if s == "FATAL"]
+    assert any("valueReference=" in m and "is not of type Real" in m for m in fatal), r["log"]
+
+
 def test_new_instance_works_after_fatal_ones(probe):
     r = probe["new_instance_after_fatal"]
     assert r["exit_init"] is None and r["steps"] == [None] * 10

@@ -62,6 +62,15 @@ s.fmu.freeInstance()
 r["log"] = s.log
 results["divergence"] = r
 
+s = Slave(fmu_path, "reads")
+r = {"before_init": s.get("body.mass", "mu", "theta_0", "u")}
+s.init()
+r["after_init"] = s.get("body.mass", "theta_0", "trim_theta_0")
+r["wrong_type"] = s.call("getReal", [s.vr["inflow_model"]])
+s.fmu.freeInstance()
+r["log"] = s.log
+results["reads"] = r
+
 s = Slave(fmu_path, "after")
 results["new_instance_after_fatal"] = {"exit_init": s.init(), "steps": steps(s, 10)}
 s.fmu.terminate()
