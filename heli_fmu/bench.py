@@ -97,28 +97,6 @@ def native_rtf(step_deg, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
     return out
 
 
-_FMU_WORKER = r"""
-import json, math, os, sys, time
-import numpy as np
-from fmpy import simulate_fmu
-fmu, inflow, step_deg, duration, repeats = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5])
-inp = np.array([(0.0, 0.0), (0.5, 0.0), (0.5, math.radians(1.0)), (duration, math.radians(1.0))],
-               dtype=[("time", float), ("theta_0", float)])
-sv = {"inflow_model": inflow, "azimuth_step": math.radians(step_deg)}
-from fmpy import extract
-unzip = extract(fmu)
-def run(d):
-    return simulate_fmu(unzip, stop_time=d, output_interval=%(comm)r, start_values=sv, input=inp,
-                        output=["u", "w", "q"])
-run(0.05)
-times = []
-for _ in range(repeats):
-    t0 = time.perf_counter(); r = run(duration); times.append(time.perf_counter() - t0)
-    assert abs(r["time"][-1] - duration) < 1e-6, "FMU run stopped early"
-print(json.dumps(sorted(times)[len(times) // 2]))
-sys.stdout.flush(); os._exit(0)
-""" % {"comm": COMM_STEP}
-
 _STARTUP_WORKER = r"""
 import json, os, sys, time
 t0 = time.perf_counter()
@@ -140,25 +118,42 @@ sys.stdout.flush(); os._exit(0)
 """
 
 
-def _worker(code, *args, env=None):
-    res = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True,
-                         text=True, env=env, timeout=900)
+WORKER = Path(__file__).resolve().parent / "fmu" / "bench_worker.py"
+
+
+def _run_worker(cmd, env=None):
+    res = subprocess.run([sys.executable, *cmd], capture_output=True, text=True, env=env,
+                         timeout=900)
     if res.returncode != 0:
-        raise RuntimeError(f"benchmark worker failed: {res.stderr.strip().splitlines()[-1:]}")
+        last = res.stderr.strip().splitlines()[-1:] or ["(no message)"]
+        raise RuntimeError(f"benchmark worker failed: {last[0]}")
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
-def fmu_rtf(fmu, step_deg, native, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
-    """fmpy simulate_fmu of the same case at a 0.01 s communication step in a worker
-    process (FMU extracted once and run once before the timing): instantiate, initialise
-    (the FMU trims itself) and the response. The ratio is to the native trim and
-    response, the same job."""
+def _worker(code, *args, env=None):
+    return _run_worker(["-c", code, *map(str, args)], env)
+
+
+def _worker_file(path, *args):
+    return _run_worker([str(path), *map(str, args)])
+
+
+def fmu_rtf(fmu, step_deg, duration=10.0, repeats=5, inflows=C.INFLOW_MODELS):
+    """The same job natively and through the FMU with fmpy at a 0.01 s communication
+    step, interleaved in one worker process (fmu/bench_worker.py): medians of the wall
+    times and of the per-round FMU/native ratios."""
     out = {}
     for inflow in inflows:
-        t = _worker(_FMU_WORKER, fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
-                    repeats)
-        out[inflow] = {"wall_s": t, "real_time_factor": duration / t,
-                       "ratio_fmu_to_native": t / native[inflow]["trim_and_response_s"]}
+        r = _worker_file(WORKER, fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
+                         repeats)
+        w = r["wall_s"]
+        out[inflow] = {
+            "wall_s": w, "ratio_fmu_to_native": r["ratio_fmu_to_native"],
+            "real_time_factor": {"native_response": duration / w["native_response"],
+                                 "fmu_loop_response": duration / w["fmu_loop_response"],
+                                 "fmu_loop_job": duration / w["fmu_loop_job"],
+                                 "fmu_simulate_fmu_job": duration / w["fmu_simulate_fmu_job"]},
+            "fmu_minus_native_worst_relative": r["fmu_minus_native_worst_relative"]}
     return out
 
 
@@ -199,11 +194,14 @@ def run(fmu=None, quick=False) -> dict:
     if fmu is not None:
         result["fmu"] = {}
         for label, step in (("coarsest", coarse), ("paper_0.5deg", PAPER_STEP_DEG)):
-            native = {k: v for k, v in result["native"][label].items() if k in inflows}
             result["fmu"][label] = {"azimuth_step_deg": step,
-                                    **fmu_rtf(fmu, step, native, dur_rtf, rep, inflows)}
+                                    **fmu_rtf(fmu, step, dur_rtf, 1 if quick else 5, inflows)}
         result["fmu_startup"] = fmu_startup(fmu, 1 if quick else 3)
     return result
+
+
+def _inflow_rows(block):
+    return [(k, v) for k, v in block.items() if k != "azimuth_step_deg"]
 
 
 def format_table(r: dict) -> str:
@@ -213,19 +211,33 @@ def format_table(r: dict) -> str:
         lines.append(f"accuracy {integ:5s}: coarsest azimuth step within 1 % of the 0.1 deg "
                      f"reference: {a['coarsest_accurate_step_deg']} deg")
     lines.append("")
-    lines.append("native: the response alone; fmu: instantiate, trim and response, and its "
-                 "ratio to native trim + response")
-    lines.append(f"{'run':28s} {'inflow':14s} {'step deg':>8s} {'wall s':>8s} {'x real time':>11s}"
-                 f" {'FMU/native':>10s}")
-    for where in ("native", "fmu"):
-        for label, block in r.get(where, {}).items():
-            step = block["azimuth_step_deg"]
-            for inflow, v in block.items():
-                if inflow == "azimuth_step_deg":
-                    continue
-                ratio = f"{v['ratio_fmu_to_native']:10.2f}" if "ratio_fmu_to_native" in v else ""
-                lines.append(f"{where + ' ' + label:28s} {inflow:14s} {step:8.2f} "
-                             f"{v['wall_s']:8.3f} {v['real_time_factor']:11.1f} {ratio}")
+    lines.append("native: the 10 s response alone (outputs every 0.01 s), and the job: trim "
+                 "+ response")
+    lines.append(f"{'step':9s} {'inflow':14s} {'response s':>10s} {'x real time':>11s} "
+                 f"{'job s':>7s}")
+    for block in r["native"].values():
+        for inflow, v in _inflow_rows(block):
+            lines.append(f"{block['azimuth_step_deg']:5.2f} deg {inflow:14s} {v['wall_s']:10.4f} "
+                         f"{v['real_time_factor']:11.1f} {v['trim_and_response_s']:7.4f}")
+    if "fmu" in r:
+        lines += ["", "FMU through fmpy, 0.01 s communication step, against native, the same "
+                  "job in one process (medians of per-round ratios):",
+                  "  FMI loop: reset, initialise (trim), then per step setReal on change, doStep, "
+                  "fmi2GetReal of all 24 outputs", "  getReal: that loop with FMU2Slave.getReal; "
+                  "simulate_fmu: on that instance; one call: simulate_fmu(extracted dir)",
+                  f"{'step':9s} {'inflow':14s} {'native job s':>12s} {'FMI loop s':>10s} "
+                  f"{'ratio':>6s} {'x RT':>6s} {'resp ratio':>10s} {'getReal':>7s} "
+                  f"{'simulate_fmu s':>14s} {'ratio':>6s} {'x RT':>6s} {'one call':>8s}"]
+        for block in r["fmu"].values():
+            for inflow, v in _inflow_rows(block):
+                w, q, x = v["wall_s"], v["ratio_fmu_to_native"], v["real_time_factor"]
+                lines.append(
+                    f"{block['azimuth_step_deg']:5.2f} deg {inflow:14s} {w['native_job']:12.4f} "
+                    f"{w['fmu_loop_job']:10.4f} {q['loop_job']:6.2f} {x['fmu_loop_job']:6.0f} "
+                    f"{q['loop_response']:10.2f} {q['methods_job']:7.2f} "
+                    f"{w['fmu_simulate_fmu_job']:14.4f} "
+                    f"{q['simulate_fmu_job']:6.2f} {x['fmu_simulate_fmu_job']:6.0f} "
+                    f"{q['simulate_fmu_one_call_job']:8.2f}")
     t = r["trim_and_linearize"]
     lines += ["", f"one trim: {t['trim_s']:.3f} s   one linearisation: {t['linearize_s']:.3f} s "
               f"({t['inflow']}, hover)"]

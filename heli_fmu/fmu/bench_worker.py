@@ -1,0 +1,193 @@
+"""Benchmark worker: one job natively and through the FMU, interleaved in one process so
+that both see the same machine load (the FMU/native ratio is taken within each round).
+
+    python bench_worker.py FMU INFLOW STEP_DEG DURATION REPEATS
+
+Run as a script in a fresh process, never imported by heli_fmu: the FMU is loaded first,
+so it runs the heli_fmu copy bundled in it, and the native runs then import that same
+copy. The job is the benchmark case: trim, then the hover 1 deg collective step at 0.5 s
+held to DURATION, every output recorded every 0.01 s. Timed, each round:
+
+* native: ``HelicopterModel.trim`` and ``simulate`` (the model built beforehand);
+* FMU, a loop of FMI calls: reset, parameters, initialise (the FMU trims itself), then
+  per communication step the input when it changes, ``doStep`` and every output read
+  with ``fmi2GetReal`` into a buffer allocated once (fmpy's binding of the C function:
+  the calls a compiled master makes); the instance is created beforehand, as the native
+  model is built beforehand;
+* FMU, the same loop with fmpy's ``FMU2Slave.getReal`` (a Python list in and out);
+* FMU, fmpy ``simulate_fmu`` on that instance (model description read once);
+* FMU, fmpy ``simulate_fmu`` in one call on the extracted FMU (it reads and validates
+  the model description, instantiates and frees the instance every time).
+
+The body states of the FMU loop are checked against the native run (the same job must
+give the same answer). Prints one JSON line of medians, then leaves through os._exit
+(pythonfmu 0.7.0 can corrupt the heap at process exit).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import statistics
+import sys
+import time
+
+if __name__ == "__main__" and sys.path and os.path.abspath(sys.path[0]) == \
+        os.path.dirname(os.path.abspath(__file__)):
+    del sys.path[0]       # the script's own directory holds heli_fmu modules: keep them out
+
+import ctypes
+
+import numpy as np
+
+COMM_STEP = 0.01
+STEP_TIME = 0.5
+STEP_SIZE = math.radians(1.0)
+BODY = ("u", "v", "w", "p", "q", "r", "theta", "phi")
+INFLOWS = ("uniform", "drees", "updated_drees", "dynamic")
+
+
+def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: int) -> dict:
+    from fmpy import extract, read_model_description, simulate_fmu
+    from fmpy.fmi2 import FMU2Slave
+
+    unzip = extract(fmu_path)
+    md = read_model_description(unzip)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    out_vrs = [vr[n] for n in outputs]
+    n_steps = int(round(duration / COMM_STEP))
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
+    fmu.instantiate()
+    start_values = {"inflow_model": inflow, "azimuth_step": math.radians(step_deg)}
+    signal = np.array([(0.0, 0.0), (STEP_TIME, 0.0), (STEP_TIME, STEP_SIZE),
+                       (duration, STEP_SIZE)], dtype=[("time", float), ("theta_0", float)])
+
+    vr_buffer = (ctypes.c_uint * len(out_vrs))(*out_vrs)
+    value_buffer = (ctypes.c_double * len(out_vrs))()
+
+    def get_fmi():
+        fmu.fmi2GetReal(fmu.component, vr_buffer, len(out_vrs), value_buffer)
+        return value_buffer[:]
+
+    def get_method():
+        return fmu.getReal(out_vrs)
+
+    def fmu_loop(get_outputs):
+        """Returns (initialisation s, response s, outputs array)."""
+        t0 = time.perf_counter()
+        fmu.reset()
+        fmu.setInteger([vr["inflow_model"]], [inflow])
+        fmu.setReal([vr["azimuth_step"]], [math.radians(step_deg)])
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        t1 = time.perf_counter()
+        rows = [get_outputs()]
+        theta_0, applied = [vr["theta_0"]], 0.0
+        for k in range(n_steps):
+            t = k * COMM_STEP
+            u = STEP_SIZE if t >= STEP_TIME - 1e-9 else 0.0
+            if u != applied:
+                fmu.setReal(theta_0, [u])
+                applied = u
+            fmu.doStep(t, COMM_STEP)
+            rows.append(get_outputs())
+        t2 = time.perf_counter()
+        return t1 - t0, t2 - t1, np.array(rows)
+
+    def fmu_simulate_fmu_reused():
+        fmu.reset()
+        return simulate_fmu(unzip, stop_time=duration, output_interval=COMM_STEP,
+                            start_values=start_values, input=signal, output=outputs,
+                            model_description=md, validate=False, fmu_instance=fmu)
+
+    def fmu_simulate_fmu_one_call():
+        return simulate_fmu(unzip, stop_time=duration, output_interval=COMM_STEP,
+                            start_values=start_values, input=signal, output=outputs)
+
+    # the native model: the same heli_fmu copy the FMU loaded
+    from heli_fmu.model import HelicopterModel
+    from heli_fmu.simulate import Step
+
+    model = HelicopterModel(inflow=INFLOWS[inflow - 1])
+    op = model.trim()
+    steps = [Step("theta_0", STEP_SIZE, STEP_TIME)]
+
+    def native_response(point):
+        return model.simulate(point, duration, step_deg, "rk4", steps,
+                              output_interval=COMM_STEP)
+
+    def native_job():
+        t0 = time.perf_counter()
+        point = model.trim()
+        t1 = time.perf_counter()
+        run = native_response(point)
+        return t1 - t0, time.perf_counter() - t1, run
+
+    # warm-up (and the check that both do the same job)
+    _, _, run = native_job()
+    worst = 0.0
+    for get_outputs in (get_fmi, get_method):
+        _, _, rows = fmu_loop(get_outputs)
+        for name in BODY:
+            ref = run[name]
+            scale = max(float(np.max(np.abs(ref - ref[0]))), 1e-12)
+            worst = max(worst, float(np.max(np.abs(rows[:, outputs.index(name)] - ref)))
+                        / scale)
+    if not worst <= 1e-9:
+        raise RuntimeError(f"the FMU run differs from the native run by {worst:.3g} of a "
+                           f"body state's excursion: not the same job")
+    fmu_simulate_fmu_reused()
+    fmu_simulate_fmu_one_call()
+
+    rounds = []
+    for _ in range(repeats):
+        r = {}
+        t0 = time.perf_counter()
+        native_response(op)
+        r["native_response"] = time.perf_counter() - t0
+        trim, resp, _ = native_job()
+        r["native_job"] = trim + resp
+        init, resp, _ = fmu_loop(get_fmi)
+        r["fmu_loop_response"] = resp
+        r["fmu_loop_job"] = init + resp
+        init, resp, _ = fmu_loop(get_method)
+        r["fmu_methods_job"] = init + resp
+        t0 = time.perf_counter()
+        fmu_simulate_fmu_reused()
+        r["fmu_simulate_fmu_job"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        fmu_simulate_fmu_one_call()
+        r["fmu_simulate_fmu_one_call_job"] = time.perf_counter() - t0
+        rounds.append(r)
+    med = {k: statistics.median(r[k] for r in rounds) for k in rounds[0]}
+    ratios = {
+        "loop_job": statistics.median(r["fmu_loop_job"] / r["native_job"] for r in rounds),
+        "loop_response": statistics.median(r["fmu_loop_response"] / r["native_response"]
+                                           for r in rounds),
+        "methods_job": statistics.median(r["fmu_methods_job"] / r["native_job"]
+                                         for r in rounds),
+        "simulate_fmu_job": statistics.median(r["fmu_simulate_fmu_job"] / r["native_job"]
+                                              for r in rounds),
+        "simulate_fmu_one_call_job": statistics.median(
+            r["fmu_simulate_fmu_one_call_job"] / r["native_job"] for r in rounds),
+    }
+    return {"wall_s": med, "ratio_fmu_to_native": ratios, "rounds": rounds,
+            "fmu_minus_native_worst_relative": worst}
+
+
+if __name__ == "__main__":
+    try:
+        result = main(sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]),
+                      int(sys.argv[5]))
+        print(json.dumps(result))
+        code = 0
+    except Exception as exc:            # one line for the benchmark to report
+        print(f"bench worker: {type(exc).__name__}: {exc}", file=sys.stderr)
+        code = 1
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

@@ -1,0 +1,20 @@
+"""The benchmark's FMU part runs on a tiny case and checks that the FMU and the native
+model did the same job (no timing is asserted: speed is the benchmark's to measure)."""
+
+from heli_fmu import bench
+
+
+def test_bench_fmu_against_native_runs_the_same_job(fmus):
+    r = bench.fmu_rtf(str(fmus["main"]), 10.0, duration=0.6, repeats=1, inflows=("drees",))
+    v = r["drees"]
+    # the worker refuses to time runs that differ; here it reports how little they do
+    assert v["fmu_minus_native_worst_relative"] <= 1e-9
+    assert set(v["ratio_fmu_to_native"]) == {"loop_job", "loop_response", "methods_job",
+                                             "simulate_fmu_job", "simulate_fmu_one_call_job"}
+    assert all(x > 0 for x in v["wall_s"].values())
+    text = bench.format_table({"machine": {"platform": "p", "cpus": 2, "python": "3.11"},
+                               "case": "c", "accuracy": {}, "native": {},
+                               "fmu": {"coarsest": {"azimuth_step_deg": 10.0, **r}},
+                               "trim_and_linearize": {"trim_s": 1.0, "linearize_s": 1.0,
+                                                      "inflow": "dynamic"}})
+    assert "drees" in text and "simulate_fmu" in text
