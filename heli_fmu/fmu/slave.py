@@ -21,10 +21,11 @@ Per communication step the adapter does the least it can: ``do_step`` applies th
 only when one changed and calls the native step, and ``get_real`` reads the outputs from a
 list kept with the step (pythonfmu's generic version calls one getter per variable).
 
-Two instances in one process are independent. The one thing kept at module level is a
-small cache of built models (``HelicopterModel`` is read-only once built), keyed on the
-parameter values, so a reset or a new instance with the same parameters skips parsing the
-helicopter data again.
+Two instances in one process are independent. Kept at module level, shared and never
+written by an instance: a small cache of built models (``HelicopterModel`` is read-only
+once built), keyed on the parameter values, so a reset or a new instance with the same
+parameters skips parsing the helicopter data again; and the output pickers of
+``get_real``, keyed on the value-reference list.
 """
 
 from __future__ import annotations
