@@ -76,6 +76,18 @@ def _cached_model(inflow: str, values: dict) -> HelicopterModel:
     return model
 
 
+def _one_picker(i):
+    def pick(out):
+        return [out[i]]
+    return pick
+
+
+def _many_picker(many):
+    def pick(out):
+        return list(many(out))
+    return pick
+
+
 def _output_picker(vrs: tuple):
     """Function of the output list giving the values of vrs, if all are outputs (else
     None); remembered for the next call with the same references."""
@@ -83,11 +95,9 @@ def _output_picker(vrs: tuple):
     if not idx or min(idx) < 0:
         pick = None
     elif len(idx) == 1:
-        i = idx[0]
-        pick = lambda out: [out[i]]             # noqa: E731
+        pick = _one_picker(idx[0])
     else:
-        many = itemgetter(*idx)
-        pick = lambda out: list(many(out))     # noqa: E731
+        pick = _many_picker(itemgetter(*idx))
     if len(_OUTPUT_PICKERS) < _MAX_PICKERS:
         _OUTPUT_PICKERS[vrs] = pick
     return pick
