@@ -249,7 +249,8 @@ def format_table(r: dict) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m heli_fmu.bench", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m heli_fmu.bench",
+                                 description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", help="FMU to benchmark too (e.g. dist/Helicopter.fmu)")
     ap.add_argument("--output", default="bench.json", help="JSON file (default bench.json)")
     ap.add_argument("--quick", action="store_true", help="tiny case, to check the benchmark runs")

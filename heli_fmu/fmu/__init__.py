@@ -4,7 +4,8 @@
 * ``slave``              the thin adapter (``Fmi2Slave`` subclass) over ``HelicopterModel``
 * ``helicopter_fmu_slave`` the pythonfmu script (class ``Helicopter`` -> ``Helicopter.fmu``)
 * ``model_description``  post-processing of pythonfmu's ``modelDescription.xml``
-* ``build``              ``python build_fmu.py`` -> ``dist/Helicopter.fmu``, ``dist/osp/Helicopter.fmu``
+* ``build``              ``python build_fmu.py`` -> ``dist/Helicopter.fmu``,
+                         ``dist/osp/Helicopter.fmu``
 * ``harness``            fmpy runs, FMU-against-native validation, cross-check folder, CLI
 * ``fmu_worker``         stand-alone script run in a fresh process (never imports heli_fmu)
 

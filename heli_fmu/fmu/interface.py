@@ -158,7 +158,8 @@ def _helicopter_parameters() -> list[Variable]:
 def _variables() -> tuple[Variable, ...]:
     v: list[Variable] = []
     for name in C.CONTROLS:
-        v.append(Variable(name, INPUT, REAL, _CONTROL_DESCRIPTIONS[name] + _OFFSET_NOTE.format(name),
+        v.append(Variable(name, INPUT, REAL,
+                          _CONTROL_DESCRIPTIONS[name] + _OFFSET_NOTE.format(name),
                           start=0.0, unit="rad", min=-MAX_CONTROL, max=MAX_CONTROL))
     for name in C.OUTPUT_NAMES:
         v.append(Variable(name, OUTPUT, REAL, _OUTPUT_DESCRIPTIONS[name],

@@ -1,4 +1,5 @@
-"""Momentum-theory induced inflow, eq. (2): lambda_i = C_T / (2 sqrt(mu^2 + (mu_z + lambda_i)^2))."""
+"""Momentum-theory induced inflow, eq. (2):
+lambda_i = C_T / (2 sqrt(mu^2 + (mu_z + lambda_i)^2))."""
 
 from __future__ import annotations
 

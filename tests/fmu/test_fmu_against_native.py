@@ -70,7 +70,8 @@ def test_absolute_controls_equal_offsets_from_trim(fmus):
 def test_any_communication_step_sub_steps_at_the_azimuth_step(fmus):
     """A 0.0137 s communication step (not a multiple of the integration step) gives the
     native run on the same grid."""
-    case = harness.Case("odd comm step", "dynamic", 0.05, steps=(harness._step("theta_1s", 1.0, 0.137),),
+    case = harness.Case("odd comm step", "dynamic", 0.05,
+                        steps=(harness._step("theta_1s", 1.0, 0.137),),
                         duration=0.685, comm_step=0.0137)
     fmu = harness.run_fmu(fmus["main"], case)
     op, native = harness.run_native(case)

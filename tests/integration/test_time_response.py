@@ -53,6 +53,9 @@ def test_euler_is_first_order(get_model, get_trim):
     model, op = get_model("drees"), get_trim("drees")
     step = [Step("theta_0", math.radians(1.0), 0.0)]
     ref = model.simulate(op, 0.5, 0.5, "rk4", step, output_interval=0.05)["w"]
-    e1 = np.max(np.abs(model.simulate(op, 0.5, 1.0, "euler", step, output_interval=0.05)["w"] - ref))
-    e2 = np.max(np.abs(model.simulate(op, 0.5, 0.1, "euler", step, output_interval=0.05)["w"] - ref))
+    def euler_w(step_deg):
+        return model.simulate(op, 0.5, step_deg, "euler", step, output_interval=0.05)["w"]
+
+    e1 = np.max(np.abs(euler_w(1.0) - ref))
+    e2 = np.max(np.abs(euler_w(0.1) - ref))
     assert 5 < e1 / e2 < 20

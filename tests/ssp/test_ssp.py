@@ -85,7 +85,8 @@ def test_archive_holds_the_helicopters_trim(ssp_dist):
         c = case(name)
         with zipfile.ZipFile(ssp_dist / f"{name}.ssp") as z:
             root = ET.fromstring(z.read("resources/ControlInputs.ssv"))
-        vals = {p.get("name"): float(p[0].get("value")) for p in root.iter(build.q("ssv:Parameter"))}
+        vals = {p.get("name"): float(p[0].get("value"))
+                for p in root.iter(build.q("ssv:Parameter"))}
         op = HelicopterModel(inflow=c.inflow).trim(FlightCondition(mu=c.mu, turn_rate=c.turn_rate))
         for n, v in zip(C.CONTROLS, op.controls):
             assert vals[f"trim_{n}"] == pytest.approx(v, abs=1e-9), (name, n)
