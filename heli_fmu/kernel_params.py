@@ -83,15 +83,22 @@ class KernelParams(NamedTuple):
     record: np.ndarray = None
 
 
+_SCALAR_FIELDS = [f for f in KernelParams._fields if f not in ("r_bar", "dr", "record")]
+#: the one dtype object of every record: numba's dispatcher types a structured array fast
+#: only for a dtype object it has seen (an equal but new dtype object costs about 2 us
+#: more at every kernel call, measured)
+RECORD_DTYPE = np.dtype([(f, "i8" if f == "inflow" else "f8") for f in _SCALAR_FIELDS]
+                        + [("n_stations", "i8"), ("r_bar", "f8", (MAX_STATIONS,)),
+                           ("dr", "f8", (MAX_STATIONS,))], align=True)
+
+
 def record(p: KernelParams) -> np.ndarray:
-    """One-element structured array with every field of p; the span stations are padded
-    to MAX_STATIONS with n_stations giving the count. With the kernels running as plain
-    Python (HELI_FMU_NO_JIT) it is a recarray, so that fields read as attributes there."""
-    fields = [f for f in KernelParams._fields if f not in ("r_bar", "dr", "record")]
-    dtype = np.dtype([(f, "i8" if f == "inflow" else "f8") for f in fields]
-                     + [("n_stations", "i8"), ("r_bar", "f8", (MAX_STATIONS,)),
-                        ("dr", "f8", (MAX_STATIONS,))], align=True)
-    rec = np.zeros(1, dtype=dtype)
+    """One-element structured array (RECORD_DTYPE) with every field of p; the span
+    stations are padded to MAX_STATIONS with n_stations giving the count. With the kernels
+    running as plain Python (HELI_FMU_NO_JIT) it is a recarray, so that fields read as
+    attributes there."""
+    fields = _SCALAR_FIELDS
+    rec = np.zeros(1, dtype=RECORD_DTYPE)
     for f in fields:
         rec[0][f] = getattr(p, f)
     n = len(p.r_bar)

@@ -42,3 +42,16 @@ def test_compiled_and_python_kernels_agree():
     jit, py = _run(False), _run(True)
     scale = np.maximum(np.abs(py), 1.0)
     assert np.max(np.abs(jit - py) / scale) < 1e-10
+
+
+def test_every_model_shares_the_one_record_dtype():
+    """numba types a structured array quickly only for a dtype object it has seen: every
+    record must use the one RECORD_DTYPE object (an equal copy is slower at every call)."""
+    from heli_fmu.config import load_helicopter
+    from heli_fmu.kernel_params import RECORD_DTYPE, kernel_params, with_values
+
+    a = kernel_params(load_helicopter(), 1)
+    b = kernel_params(load_helicopter().replace({"body.mass": 3000.0}), 4, stations=8)
+    c = with_values(b, mass=3500.0)
+    assert a.record.dtype is RECORD_DTYPE and b.record.dtype is RECORD_DTYPE
+    assert c.record.dtype is RECORD_DTYPE and c.record[0]["mass"] == 3500.0
