@@ -62,8 +62,12 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
     fmu.instantiate()
     start_values = {"inflow_model": inflow, "azimuth_step": math.radians(step_deg)}
-    signal = np.array([(0.0, 0.0), (STEP_TIME, 0.0), (STEP_TIME, STEP_SIZE),
-                       (duration, STEP_SIZE)], dtype=[("time", float), ("theta_0", float)])
+    # every input in the table (fmpy warns of each one missing); only theta_0 steps
+    signal = np.array([(0.0, 0.0, 0.0, 0.0, 0.0), (STEP_TIME, 0.0, 0.0, 0.0, 0.0),
+                       (STEP_TIME, STEP_SIZE, 0.0, 0.0, 0.0),
+                       (duration, STEP_SIZE, 0.0, 0.0, 0.0)],
+                      dtype=[("time", float), ("theta_0", float), ("theta_1c", float),
+                             ("theta_1s", float), ("theta_tr", float)])
 
     vr_buffer = (ctypes.c_uint * len(out_vrs))(*out_vrs)
     value_buffer = (ctypes.c_double * len(out_vrs))()
