@@ -157,7 +157,7 @@ def fmu_rtf(fmu, step_deg, duration=10.0, repeats=5, inflows=C.INFLOW_MODELS):
     return out
 
 
-def fmu_startup(fmu, later_runs=3):
+def fmu_startup(fmu, later_runs=5):
     """Fresh-process instantiate + initialise (trim): with an empty compile cache (first
     run on a machine), then with the cache it left (later runs)."""
     with tempfile.TemporaryDirectory() as cache:
@@ -196,7 +196,7 @@ def run(fmu=None, quick=False) -> dict:
         for label, step in (("coarsest", coarse), ("paper_0.5deg", PAPER_STEP_DEG)):
             result["fmu"][label] = {"azimuth_step_deg": step,
                                     **fmu_rtf(fmu, step, dur_rtf, 1 if quick else 5, inflows)}
-        result["fmu_startup"] = fmu_startup(fmu, 1 if quick else 3)
+        result["fmu_startup"] = fmu_startup(fmu, 1 if quick else 5)
     return result
 
 
