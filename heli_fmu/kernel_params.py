@@ -97,9 +97,8 @@ def record(p: KernelParams) -> np.ndarray:
     stations are padded to MAX_STATIONS with n_stations giving the count. With the kernels
     running as plain Python (HELI_FMU_NO_JIT) it is a recarray, so that fields read as
     attributes there."""
-    fields = _SCALAR_FIELDS
     rec = np.zeros(1, dtype=RECORD_DTYPE)
-    for f in fields:
+    for f in _SCALAR_FIELDS:
         rec[0][f] = getattr(p, f)
     n = len(p.r_bar)
     rec[0]["n_stations"] = n

@@ -302,7 +302,7 @@ class HelicopterAdapter(Fmi2Slave):
         except ValueError as exc:
             self._log(f"do_step at t = {current_time:.6g} s refused: {exc}", Fmi2Status.discard)
             return False
-        self._out = sim.output_list()
+        self._update_outputs()
         return True
 
     def _refuse_step(self, current_time) -> bool:
