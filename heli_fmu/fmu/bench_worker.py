@@ -5,8 +5,9 @@ that both see the same machine load (the FMU/native ratio is taken within each r
 
 Run as a script in a fresh process, never imported by heli_fmu: the FMU is loaded first,
 so it runs the heli_fmu copy bundled in it, and the native runs then import that same
-copy. The job is the benchmark case: trim, then the hover 1 deg collective step at 0.5 s
-held to DURATION, every output recorded every 0.01 s. Timed, each round:
+copy. The job is the benchmark case of heli_fmu.bench (trim, then the hover 1 deg
+collective step at 0.5 s held to DURATION, every output recorded every 0.01 s), whose
+constants, input law and input table come from that copy too. Timed, each round:
 
 * native: ``HelicopterModel.trim`` and ``simulate`` (the model built beforehand);
 * FMU, a loop of FMI calls: reset, parameters, initialise (the FMU trims itself), then
@@ -41,12 +42,6 @@ import ctypes
 
 import numpy as np
 
-COMM_STEP = 0.01
-STEP_TIME = 0.5
-STEP_SIZE = math.radians(1.0)
-BODY = ("u", "v", "w", "p", "q", "r", "theta", "phi")
-INFLOWS = ("uniform", "drees", "updated_drees", "dynamic")
-
 
 def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: int) -> dict:
     from fmpy import extract, read_model_description, simulate_fmu
@@ -57,17 +52,20 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
     vr = {v.name: v.valueReference for v in md.modelVariables}
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     out_vrs = [vr[n] for n in outputs]
-    n_steps = int(round(duration / COMM_STEP))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
     fmu.instantiate()
+    # the FMU has imported its heli_fmu copy; the case and the native model come from it
+    from heli_fmu import conventions as C
+    from heli_fmu.bench import BODY, COMM_STEP, STEP_INPUT
+    from heli_fmu.fmu.fmu_worker import input_signal
+    from heli_fmu.model import HelicopterModel
+    from heli_fmu.simulate import Step
+
+    n_steps = int(round(duration / COMM_STEP))
+    step = Step(*STEP_INPUT)
     start_values = {"inflow_model": inflow, "azimuth_step": math.radians(step_deg)}
-    # every input in the table (fmpy warns of each one missing); only theta_0 steps
-    signal = np.array([(0.0, 0.0, 0.0, 0.0, 0.0), (STEP_TIME, 0.0, 0.0, 0.0, 0.0),
-                       (STEP_TIME, STEP_SIZE, 0.0, 0.0, 0.0),
-                       (duration, STEP_SIZE, 0.0, 0.0, 0.0)],
-                      dtype=[("time", float), ("theta_0", float), ("theta_1c", float),
-                             ("theta_1s", float), ("theta_tr", float)])
+    signal = input_signal([STEP_INPUT], duration)       # every input, so fmpy warns of none
 
     vr_buffer = (ctypes.c_uint * len(out_vrs))(*out_vrs)
     value_buffer = (ctypes.c_double * len(out_vrs))()
@@ -90,12 +88,12 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
         fmu.exitInitializationMode()
         t1 = time.perf_counter()
         rows = [get_outputs()]
-        theta_0, applied = [vr["theta_0"]], 0.0
+        control, applied = [vr[step.control]], 0.0
         for k in range(n_steps):
             t = k * COMM_STEP
-            u = STEP_SIZE if t >= STEP_TIME - 1e-9 else 0.0
+            u = step.value(t)
             if u != applied:
-                fmu.setReal(theta_0, [u])
+                fmu.setReal(control, [u])
                 applied = u
             fmu.doStep(t, COMM_STEP)
             rows.append(get_outputs())
@@ -112,16 +110,11 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
         return simulate_fmu(unzip, stop_time=duration, output_interval=COMM_STEP,
                             start_values=start_values, input=signal, output=outputs)
 
-    # the native model: the same heli_fmu copy the FMU loaded
-    from heli_fmu.model import HelicopterModel
-    from heli_fmu.simulate import Step
-
-    model = HelicopterModel(inflow=INFLOWS[inflow - 1])
+    model = HelicopterModel(inflow=C.INFLOW_MODELS[inflow - 1])
     op = model.trim()
-    steps = [Step("theta_0", STEP_SIZE, STEP_TIME)]
 
     def native_response(point):
-        return model.simulate(point, duration, step_deg, "rk4", steps,
+        return model.simulate(point, duration, step_deg, "rk4", [step],
                               output_interval=COMM_STEP)
 
     def native_job():
