@@ -7,6 +7,7 @@ import contextlib
 import csv
 import os
 import tempfile
+import zipfile
 from pathlib import Path
 
 
@@ -36,3 +37,15 @@ def write_csv(path, columns, rows) -> None:
         w.writerow(columns)
         for row in rows:
             w.writerow([repr(float(v)) for v in row])
+
+
+def rewrite_zip(path, replace: dict) -> None:
+    """Rewrite a zip archive with some members replaced (name -> bytes) or added."""
+    path = Path(path)
+    with atomic_path(path) as tmp, zipfile.ZipFile(path) as zin, \
+            zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            if info.filename not in replace:
+                zout.writestr(info, zin.read(info.filename))
+        for name, data in replace.items():
+            zout.writestr(name, data)

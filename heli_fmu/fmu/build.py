@@ -53,10 +53,14 @@ class BuildError(RuntimeError):
     """The FMU could not be built or does not validate."""
 
 
+def requirement_specs() -> list[str]:
+    """The FMU's requirements, the installed versions as lower bounds."""
+    return [f"{name}>={importlib.metadata.version(name)}" for name in REQUIREMENTS]
+
+
 def requirements_txt() -> str:
-    lines = [f"{name}>={importlib.metadata.version(name)}" for name in REQUIREMENTS]
     return "# install with: pip install -r requirements.txt (Python 3.11)\n" + \
-        "\n".join(lines) + "\n"
+        "\n".join(requirement_specs()) + "\n"
 
 
 def content_hash(package: Path) -> str:
@@ -85,6 +89,7 @@ def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True
     """Build, post-process, warm and validate; returns (main FMU, OSP FMU)."""
     from pythonfmu.builder import FmuBuilder
 
+    from . import loader
     from .model_description import postprocess_fmu
 
     out = Path(output_dir)
@@ -101,9 +106,12 @@ def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True
             project_files=[staging / "heli_fmu", staging / "requirements.txt",
                            staging / "heli_fmu_bundle.json"],
             canGetAndSetFMUstate=True, canSerializeFMUstate=True)
+        has_loader = loader.install(Path(raw), MODEL_NAME, modules=REQUIREMENTS,
+                                    install_specs=requirement_specs(), echo=echo)
         postprocess_fmu(raw, main_fmu)
         postprocess_fmu(raw, osp_fmu, osp=True, new_guid=True)
-    echo(f"built {main_fmu} and {osp_fmu} (heli_fmu {info['version']}, bundle {info['hash']})")
+    echo(f"built {main_fmu} and {osp_fmu} (heli_fmu {info['version']}, bundle {info['hash']}"
+         f"{', own loader' if has_loader else ''})")
     if warm:
         with tempfile.TemporaryDirectory(prefix="heli_fmu_cache_") as cache:
             warm_cache(main_fmu, cache_dir=cache)

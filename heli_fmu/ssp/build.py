@@ -43,7 +43,8 @@ import zipfile
 from pathlib import Path
 
 from .. import conventions as C
-from ..atomic import atomic_path
+from ..atomic import atomic_path, rewrite_zip
+from ..fmu import loader
 from ..fmu.model_description import insert_ordered
 
 NS = {
@@ -332,17 +333,6 @@ def _patch_control_inputs(xml: bytes) -> bytes:
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
 
 
-def _rewrite_zip(path: Path, replace: dict) -> None:
-    """Rewrite a zip with some members replaced (name -> bytes) or added."""
-    with atomic_path(path) as tmp, zipfile.ZipFile(path) as zin, \
-            zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
-        for info in zin.infolist():
-            if info.filename not in replace:
-                zout.writestr(info, zin.read(info.filename))
-        for name, data in replace.items():
-            zout.writestr(name, data)
-
-
 def build_control_inputs(dist_dir: Path) -> Path:
     """dist/ControlInputs.fmu: pythonfmu build + model-description post-processing."""
     from fmpy.validation import validate_fmu
@@ -357,7 +347,8 @@ def build_control_inputs(dist_dir: Path) -> Path:
                                         project_files=[pkg]))
         with zipfile.ZipFile(raw) as z:
             xml = z.read("modelDescription.xml")
-        _rewrite_zip(raw, {"modelDescription.xml": _patch_control_inputs(xml)})
+        rewrite_zip(raw, {"modelDescription.xml": _patch_control_inputs(xml)})
+        loader.install(raw, CONTROL_INPUTS)
         shutil.copyfile(raw, dest)
     problems = validate_fmu(str(dest))
     if problems:

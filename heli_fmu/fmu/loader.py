@@ -1,0 +1,106 @@
+"""The FMU's own loader (loader/fmi2_loader.c) in place of pythonfmu's binary.
+
+pythonfmu 0.7.0's Linux binary does not link libpython and finalises the interpreter at
+process exit; a C/C++ host needs ``LD_PRELOAD`` and ``PATH`` surgery to load it and then
+aborts when it exits. The loader fixes both (see the C file's header): it finds a Python
+by a documented rule, checks it, starts it, never finalises it, and forwards every fmi2
+call to pythonfmu's library, which it ships beside itself as ``pythonfmu-export.so``.
+
+Python discovery, at the first fmi2Instantiate of a process that runs no Python yet:
+
+1. ``$HELI_FMU_PYTHON``, a Python executable;
+2. else the interpreter that built the FMU (recorded in ``resources/heli_fmu_python.txt``),
+   if it still exists;
+3. else ``python3`` on ``PATH`` (``/usr/bin:/bin`` when PATH is unset).
+
+The chosen executable must be the Python version that built the FMU and have the FMU's
+requirements (``resources/requirements.txt``); otherwise instantiate returns NULL and logs
+one line naming what is missing and the command that installs it.
+
+``install(fmu, ...)`` rewrites a built FMU with the loader. Without a C compiler the FMU
+keeps pythonfmu's binary (C hosts then need the environment set-up pythonfmu needs), and
+``install`` says so in one line.
+"""
+
+from __future__ import annotations
+
+import functools
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import zipfile
+from pathlib import Path
+
+from ..atomic import rewrite_zip
+
+SOURCE = Path(__file__).resolve().parent / "loader" / "fmi2_loader.c"
+INNER = "pythonfmu-export.so"
+INFO = "heli_fmu_python.txt"
+PLATFORM = "linux64"
+
+
+class LoaderUnavailable(RuntimeError):
+    """The loader cannot be built here (no C compiler, not Linux, compile error)."""
+
+
+def compiler() -> str | None:
+    """The C compiler to use: $CC, else Python's configured compiler, else cc or gcc."""
+    import os
+    for cand in (os.environ.get("CC"), (sysconfig.get_config_var("CC") or "").split(" ")[0],
+                 "cc", "gcc"):
+        if cand and shutil.which(cand):
+            return shutil.which(cand)
+    return None
+
+
+@functools.lru_cache(maxsize=1)
+def compiled() -> bytes:
+    """The loader's shared object (compiled once per process); LoaderUnavailable if not."""
+    if not sys.platform.startswith("linux"):
+        raise LoaderUnavailable(f"the loader is built for Linux only (this is {sys.platform})")
+    cc = compiler()
+    if cc is None:
+        raise LoaderUnavailable("no C compiler found (set CC or install gcc)")
+    with tempfile.TemporaryDirectory(prefix="heli_fmu_loader_") as tmp:
+        out = Path(tmp) / "loader.so"
+        cmd = [cc, "-shared", "-fPIC", "-O2", "-std=gnu99", "-fvisibility=hidden", "-Wall",
+               "-Wno-format-truncation", "-o", str(out), str(SOURCE), "-ldl", "-lpthread", "-lm"]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise LoaderUnavailable(f"compiling {SOURCE.name} failed: "
+                                    f"{p.stderr.strip()[-1500:]}")
+        return out.read_bytes()
+
+
+def python_info(modules, install_specs) -> str:
+    """resources/heli_fmu_python.txt: what the loader needs to find and check a Python."""
+    return "".join(f"{k}={v}\n" for k, v in (
+        ("python_version", f"{sys.version_info.major}.{sys.version_info.minor}"),
+        ("executable", sys.executable),
+        ("modules", " ".join(modules)),
+        ("install", " ".join(f"'{s}'" for s in install_specs)),
+    ))
+
+
+def install(fmu: Path, model_identifier: str, modules=(), install_specs=(),
+            echo=print) -> bool:
+    """Put the loader into a built FMU (in place): pythonfmu's binary becomes
+    binaries/linux64/pythonfmu-export.so and the loader takes its name. Returns False
+    (after one line through echo) when the loader cannot be built here."""
+    try:
+        loader = compiled()
+    except LoaderUnavailable as exc:
+        echo(f"{fmu}: keeping pythonfmu's binary ({exc}); C/C++ hosts then need "
+             f"LD_PRELOAD of libpython, see docs")
+        return False
+    binary = f"binaries/{PLATFORM}/{model_identifier}.so"
+    with zipfile.ZipFile(fmu) as z:
+        names = set(z.namelist())
+        if f"binaries/{PLATFORM}/{INNER}" in names:
+            raise ValueError(f"{fmu} already has the loader")
+        original = z.read(binary)
+    rewrite_zip(fmu, {binary: loader, f"binaries/{PLATFORM}/{INNER}": original,
+                      f"resources/{INFO}": python_info(modules, install_specs).encode()})
+    return True

@@ -1,0 +1,1102 @@
+/* heli-fmu's FMI 2.0 co-simulation loader: the binary a host loads as
+ * binaries/linux64/<modelIdentifier>.so.
+ *
+ * pythonfmu's library (shipped beside this one as pythonfmu-export.so) needs the host to
+ * have loaded libpython with global symbols, and it finalises the interpreter it started
+ * when the process exits, after other libraries' static destructors have run (the abort
+ * at exit in C hosts). This loader, at the first fmi2Instantiate of the process:
+ *
+ *   1. uses the interpreter already running in the process, if any (a Python host);
+ *   2. else picks a Python executable: $HELI_FMU_PYTHON, else the interpreter recorded at
+ *      build time (resources/heli_fmu_python.txt) if it still exists, else python3 on
+ *      PATH (or /usr/bin:/bin when PATH is unset);
+ *   3. runs it once to check its version and that the FMU's requirements import, and to
+ *      find its shared libpython;
+ *   4. loads libpython with global symbols and starts the interpreter as that executable
+ *      would (so a virtual environment's site-packages are on sys.path), without signal
+ *      handlers, and releases the GIL. The interpreter is never finalised: a process
+ *      cannot unload Python safely, and the operating system reclaims it at exit.
+ *
+ * Then it forwards every fmi2 call to pythonfmu's library, with guards where pythonfmu
+ * would crash the host or accept what the standard forbids:
+ *   - the resource location is parsed as a file URI (file:///p, file:/p,
+ *     file://localhost/p, %XX escapes) and checked before pythonfmu sees it;
+ *   - messages reach the host's printf-style logger as "%s" arguments, never as formats;
+ *   - after a Fatal only fmi2FreeInstance reaches pythonfmu;
+ *   - calls out of order (a step before initialisation or after terminate), a wrong GUID,
+ *     setupExperiment with a non-finite start or stop < start, and a communication point
+ *     other than the end of the previous step return fmi2Error with a log line.
+ * Anything that fails in instantiate returns NULL with one log line saying what is wrong.
+ *
+ * Plain C99 + POSIX; no Python headers: the few C-API functions used are looked up with
+ * dlsym. Build: cc -shared -fPIC -O2 fmi2_loader.c -o <id>.so -ldl -lpthread
+ */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <elf.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <link.h>
+#include <math.h>
+#include <pthread.h>
+#include <spawn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <wchar.h>
+
+extern char **environ;
+
+/* ---------------------------------------------------------------- FMI 2.0 types */
+typedef void *fmi2Component;
+typedef void *fmi2ComponentEnvironment;
+typedef void *fmi2FMUstate;
+typedef unsigned int fmi2ValueReference;
+typedef double fmi2Real;
+typedef int fmi2Integer;
+typedef int fmi2Boolean;
+typedef char fmi2Char;
+typedef const fmi2Char *fmi2String;
+typedef char fmi2Byte;
+typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
+typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
+typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime,
+               fmi2Terminated } fmi2StatusKind;
+typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status,
+                                   fmi2String, fmi2String, ...);
+typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
+typedef void (*fmi2CallbackFreeMemory)(void *);
+typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
+typedef struct {
+    fmi2CallbackLogger logger;
+    fmi2CallbackAllocateMemory allocateMemory;
+    fmi2CallbackFreeMemory freeMemory;
+    fmi2StepFinished stepFinished;
+    fmi2ComponentEnvironment componentEnvironment;
+} fmi2CallbackFunctions;
+
+#define EXPORT __attribute__((visibility("default")))
+#define INNER_LIBRARY "pythonfmu-export.so"
+#define PYTHON_INFO "heli_fmu_python.txt"
+
+/* ------------------------------------------------------- pythonfmu's functions */
+typedef fmi2Component (*instantiate_t)(fmi2String, fmi2Type, fmi2String, fmi2String,
+                                       const fmi2CallbackFunctions *, fmi2Boolean,
+                                       fmi2Boolean);
+typedef void (*free_t)(fmi2Component);
+typedef fmi2Status (*debug_t)(fmi2Component, fmi2Boolean, size_t, const fmi2String[]);
+typedef fmi2Status (*setup_t)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean,
+                              fmi2Real);
+typedef fmi2Status (*plain_t)(fmi2Component);
+typedef fmi2Status (*getr_t)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]);
+typedef fmi2Status (*geti_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             fmi2Integer[]);
+typedef fmi2Status (*getb_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             fmi2Boolean[]);
+typedef fmi2Status (*gets_t)(fmi2Component, const fmi2ValueReference[], size_t, fmi2String[]);
+typedef fmi2Status (*setr_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             const fmi2Real[]);
+typedef fmi2Status (*seti_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             const fmi2Integer[]);
+typedef fmi2Status (*setb_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             const fmi2Boolean[]);
+typedef fmi2Status (*sets_t)(fmi2Component, const fmi2ValueReference[], size_t,
+                             const fmi2String[]);
+typedef fmi2Status (*getstate_t)(fmi2Component, fmi2FMUstate *);
+typedef fmi2Status (*setstate_t)(fmi2Component, fmi2FMUstate);
+typedef fmi2Status (*statesize_t)(fmi2Component, fmi2FMUstate, size_t *);
+typedef fmi2Status (*serialize_t)(fmi2Component, fmi2FMUstate, fmi2Byte[], size_t);
+typedef fmi2Status (*deserialize_t)(fmi2Component, const fmi2Byte[], size_t, fmi2FMUstate *);
+typedef fmi2Status (*step_t)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
+typedef fmi2Status (*status_t)(fmi2Component, fmi2StatusKind, fmi2Status *);
+typedef fmi2Status (*rstatus_t)(fmi2Component, fmi2StatusKind, fmi2Real *);
+typedef fmi2Status (*istatus_t)(fmi2Component, fmi2StatusKind, fmi2Integer *);
+typedef fmi2Status (*bstatus_t)(fmi2Component, fmi2StatusKind, fmi2Boolean *);
+typedef fmi2Status (*sstatus_t)(fmi2Component, fmi2StatusKind, fmi2String *);
+
+static struct {
+    instantiate_t Instantiate;
+    free_t FreeInstance;
+    debug_t SetDebugLogging;
+    setup_t SetupExperiment;
+    plain_t EnterInitializationMode, ExitInitializationMode, Terminate, Reset, CancelStep;
+    getr_t GetReal;
+    geti_t GetInteger;
+    getb_t GetBoolean;
+    gets_t GetString;
+    setr_t SetReal;
+    seti_t SetInteger;
+    setb_t SetBoolean;
+    sets_t SetString;
+    getstate_t GetFMUstate;
+    setstate_t SetFMUstate;
+    getstate_t FreeFMUstate;
+    statesize_t SerializedFMUstateSize;
+    serialize_t SerializeFMUstate;
+    deserialize_t DeSerializeFMUstate;
+    step_t DoStep;
+    status_t GetStatus;
+    rstatus_t GetRealStatus;
+    istatus_t GetIntegerStatus;
+    bstatus_t GetBooleanStatus;
+    sstatus_t GetStringStatus;
+} inner;
+
+/* ------------------------------------------------------------------ instances */
+enum phase { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED, DEAD };
+static const char *PHASE_NAME[] = {"instantiated", "initialisation mode", "stepping",
+                                   "terminated", "failed (Fatal)"};
+
+typedef struct {
+    fmi2Component c;                 /* pythonfmu's component */
+    fmi2CallbackFunctions host;      /* the host's callbacks */
+    fmi2CallbackFunctions mine;      /* given to pythonfmu: our logger, env = this */
+    char *name;
+    int logging_on;
+    enum phase phase;
+    int time_known;                  /* the next communication point is known */
+    double time;                     /* ... and is this */
+} Instance;
+
+static void emit(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
+                 const char *category, const char *text)
+{
+    if (cb != NULL && cb->logger != NULL)
+        cb->logger(cb->componentEnvironment, name ? name : "", status,
+                   category ? category : "", "%s", text);
+}
+
+static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
+{
+    char text[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    emit(&in->host, in->name, status, status >= fmi2Error ? "logStatusError" : "logAll",
+         text);
+}
+
+/* pythonfmu passes each message as the logger's format string. Show it as text: "%%"
+ * (what the slave writes for a literal '%') becomes '%', any other '%' stays as it is,
+ * and no argument is ever read. */
+static void relay_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                         fmi2String category, fmi2String message, ...)
+{
+    Instance *in = (Instance *)env;
+    const char *m = message ? message : "";
+    size_t n = strlen(m);
+    char stack[1024];
+    char *text = n < sizeof stack ? stack : malloc(n + 1);
+    if (text == NULL)
+        return;
+    size_t j = 0;
+    for (size_t i = 0; i < n; i++) {
+        text[j++] = m[i];
+        if (m[i] == '%' && m[i + 1] == '%')
+            i++;
+    }
+    text[j] = '\0';
+    emit(&in->host, name ? name : in->name, status, category, text);
+    if (text != stack)
+        free(text);
+}
+
+/* ---------------------------------------------------------- small file helpers */
+static int is_file(const char *path)
+{
+    struct stat st;
+    return path != NULL && stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static int is_dir(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static int is_executable(const char *path)
+{
+    return is_file(path) && access(path, X_OK) == 0;
+}
+
+/* The first line of a file, without its newline; 0 if unreadable. */
+static int first_line(const char *path, char *out, size_t size)
+{
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 0;
+    int ok = fgets(out, (int)size, f) != NULL;
+    fclose(f);
+    if (ok)
+        out[strcspn(out, "\r\n")] = '\0';
+    return ok && out[0] != '\0';
+}
+
+/* Value of "key=value" in resources/heli_fmu_python.txt; "" if absent. */
+static void info_value(const char *resources, const char *key, char *out, size_t size)
+{
+    char path[PATH_MAX], line[PATH_MAX + 64];
+    size_t k = strlen(key);
+    out[0] = '\0';
+    snprintf(path, sizeof path, "%s/%s", resources, PYTHON_INFO);
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return;
+    while (fgets(line, sizeof line, f) != NULL) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (strncmp(line, key, k) == 0 && line[k] == '=') {
+            snprintf(out, size, "%s", line + k + 1);
+            break;
+        }
+    }
+    fclose(f);
+}
+
+/* ------------------------------------------------------------- resource location */
+static int hexval(int ch)
+{
+    if (ch >= '0' && ch <= '9') return ch - '0';
+    if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+    if (ch >= 'A' && ch <= 'F') return ch - 'A' + 10;
+    return -1;
+}
+
+/* A file URI (RFC 8089: file:///p, file:/p, file://localhost/p) or, leniently, a plain
+ * absolute path, as a decoded path without a trailing slash. NULL and a reason if not. */
+static const char *uri_to_path(const char *uri, char *out, size_t size)
+{
+    const char *p;
+    if (uri == NULL || uri[0] == '\0')
+        return "the resource location is empty";
+    if (strncmp(uri, "file:", 5) == 0) {
+        p = uri + 5;
+        if (strncmp(p, "//", 2) == 0) {
+            p += 2;
+            if (strncmp(p, "localhost/", 10) == 0)
+                p += 9;
+            else if (p[0] != '/')
+                return "the resource location names a remote host (only local file URIs "
+                       "are supported)";
+        }
+    } else if (uri[0] == '/') {
+        p = uri;
+    } else {
+        return "the resource location is not a file URI (expected file:///path/to/resources)";
+    }
+    if (p[0] != '/')
+        return "the resource location's path is not absolute";
+    size_t j = 0;
+    for (size_t i = 0; p[i] != '\0'; i++) {
+        int ch = (unsigned char)p[i];
+        if (ch == '%') {
+            int hi = hexval((unsigned char)p[i + 1]);
+            int lo = hi < 0 ? -1 : hexval((unsigned char)p[i + 2]);
+            if (lo < 0)
+                return "the resource location has a malformed %-escape";
+            ch = hi * 16 + lo;
+            if (ch == 0)
+                return "the resource location contains %00";
+            i += 2;
+        }
+        if (j + 1 >= size)
+            return "the resource location is too long";
+        out[j++] = (char)ch;
+    }
+    while (j > 1 && out[j - 1] == '/')
+        j--;
+    out[j] = '\0';
+    return NULL;
+}
+
+/* Check the resources folder pythonfmu will import from; NULL or a reason. */
+static const char *check_resources(const char *dir, char *why, size_t size)
+{
+    char path[PATH_MAX], module[256];
+    if (!is_dir(dir)) {
+        snprintf(why, size, "the resource location %s is not a directory", dir);
+        return why;
+    }
+    snprintf(path, sizeof path, "%s/slavemodule.txt", dir);
+    if (!first_line(path, module, sizeof module)) {
+        snprintf(why, size, "%s is missing or empty (not an unpacked FMU's resources?)", path);
+        return why;
+    }
+    for (const char *m = module; *m; m++)
+        if (!(*m == '_' || (*m >= '0' && *m <= '9') || (*m >= 'a' && *m <= 'z') ||
+              (*m >= 'A' && *m <= 'Z'))) {
+            snprintf(why, size, "%s names no Python module (%.100s)", path, module);
+            return why;
+        }
+    snprintf(path, sizeof path, "%s/%s.py", dir, module);
+    if (!is_file(path)) {
+        snprintf(why, size, "the slave script %s is missing", path);
+        return why;
+    }
+    return NULL;
+}
+
+/* The model description's GUID (attribute guid of fmiModelDescription). */
+static int read_guid(const char *resources, char *out, size_t size)
+{
+    char path[PATH_MAX], buf[8192];
+    snprintf(path, sizeof path, "%s/../modelDescription.xml", resources);
+    FILE *f = fopen(path, "r");
+    if (f == NULL)
+        return 0;
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    const char *g = strstr(buf, " guid=\"");
+    if (g == NULL)
+        return 0;
+    g += 7;
+    const char *e = strchr(g, '"');
+    if (e == NULL || (size_t)(e - g) >= size)
+        return 0;
+    memcpy(out, g, (size_t)(e - g));
+    out[e - g] = '\0';
+    return 1;
+}
+
+/* -------------------------------------------------------------- Python discovery */
+static pthread_mutex_t python_lock = PTHREAD_MUTEX_INITIALIZER;
+static int python_ready;            /* libpython usable and interpreter running */
+static char python_error[2048];     /* why not, once tried and failed */
+
+/* Run the probe in `python`: fills version, libpython path and the missing modules. */
+static const char *PROBE =
+    "import importlib.util, os, sys, sysconfig\n"
+    "v = sysconfig.get_config_var\n"
+    "so = v('INSTSONAME') or 'libpython%d.%d%s.so.1.0' % (sys.version_info[:2] + "
+    "(sys.abiflags,))\n"
+    "dirs = [v('LIBDIR') or '', os.path.join(v('LIBDIR') or '', v('MULTIARCH') or ''),"
+    " v('LIBPL') or '', os.path.join(sys.base_prefix, 'lib')]\n"
+    "lib = next((os.path.join(d, so) for d in dirs if d and "
+    "os.path.isfile(os.path.join(d, so))), '')\n"
+    "missing = [m for m in sys.argv[1:] if importlib.util.find_spec(m) is None]\n"
+    "print('%d.%d' % sys.version_info[:2]); print(lib); print(' '.join(missing))\n";
+
+static int run_probe(const char *python, const char *modules, char *version, char *lib,
+                     char *missing, size_t size, char *why, size_t why_size)
+{
+    char *argv[64];
+    char mods[1024];
+    int argc = 0;
+    argv[argc++] = (char *)python;
+    argv[argc++] = "-c";
+    argv[argc++] = (char *)PROBE;
+    snprintf(mods, sizeof mods, "%s", modules);
+    for (char *tok = strtok(mods, " "); tok && argc < 62; tok = strtok(NULL, " "))
+        argv[argc++] = tok;
+    argv[argc] = NULL;
+
+    int out[2];
+    if (pipe(out) != 0) {
+        snprintf(why, why_size, "cannot create a pipe to run %s: %s", python, strerror(errno));
+        return 0;
+    }
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addclose(&fa, out[0]);
+    pid_t pid;
+    int rc = posix_spawn(&pid, python, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(out[1]);
+    if (rc != 0) {
+        close(out[0]);
+        snprintf(why, why_size, "cannot run %s: %s", python, strerror(rc));
+        return 0;
+    }
+    char buf[3 * PATH_MAX];
+    size_t n = 0;
+    ssize_t r;
+    while ((r = read(out[0], buf + n, sizeof buf - 1 - n)) > 0 && n < sizeof buf - 1)
+        n += (size_t)r;
+    close(out[0]);
+    buf[n] = '\0';
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        snprintf(why, why_size, "%s does not run as Python 3 (probe exit status %d)", python,
+                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+        return 0;
+    }
+    char *lines[3] = {"", "", ""};
+    char *save = NULL, *s = buf;
+    for (int i = 0; i < 3; i++) {
+        char *nl = strchr(s, '\n');
+        if (nl == NULL)
+            break;
+        *nl = '\0';
+        lines[i] = s;
+        s = nl + 1;
+    }
+    (void)save;
+    snprintf(version, size, "%s", lines[0]);
+    snprintf(lib, size, "%s", lines[1]);
+    snprintf(missing, size, "%s", lines[2]);
+    return 1;
+}
+
+/* Pick the Python executable by the documented rule; writes which rule chose it. */
+static int pick_python(const char *resources, char *out, size_t size, char *rule,
+                       size_t rule_size)
+{
+    const char *env = getenv("HELI_FMU_PYTHON");
+    if (env != NULL && env[0] != '\0') {
+        snprintf(out, size, "%s", env);
+        snprintf(rule, rule_size, "HELI_FMU_PYTHON");
+        return 1;
+    }
+    char recorded[PATH_MAX];
+    info_value(resources, "executable", recorded, sizeof recorded);
+    if (recorded[0] != '\0' && is_executable(recorded)) {
+        snprintf(out, size, "%s", recorded);
+        snprintf(rule, rule_size, "the interpreter recorded at build time");
+        return 1;
+    }
+    const char *path = getenv("PATH");
+    char dirs[4096];
+    snprintf(dirs, sizeof dirs, "%s", path && path[0] ? path : "/usr/bin:/bin");
+    for (char *d = strtok(dirs, ":"); d != NULL; d = strtok(NULL, ":")) {
+        char candidate[PATH_MAX];
+        snprintf(candidate, sizeof candidate, "%s/python3", d[0] ? d : ".");
+        if (is_executable(candidate)) {
+            snprintf(out, size, "%s", candidate);
+            snprintf(rule, rule_size, "python3 on PATH");
+            return 1;
+        }
+    }
+    return 0;
+}
+
+typedef int (*py_int_void)(void);
+typedef void (*py_void_int)(int);
+typedef void (*py_void_wstr)(const wchar_t *);
+typedef void *(*py_ptr_void)(void);
+typedef wchar_t *(*py_decode)(const char *, size_t *);
+
+/* Make an interpreter available to pythonfmu; 1 on success, else python_error is set. */
+static int ensure_python(const char *resources)
+{
+    pthread_mutex_lock(&python_lock);
+    if (python_ready || python_error[0] != '\0') {
+        int ok = python_ready;
+        pthread_mutex_unlock(&python_lock);
+        return ok;
+    }
+    py_int_void running = (py_int_void)dlsym(RTLD_DEFAULT, "Py_IsInitialized");
+    if (running != NULL && running()) {           /* a Python host: use its interpreter */
+        python_ready = 1;
+        pthread_mutex_unlock(&python_lock);
+        return 1;
+    }
+    char python[PATH_MAX], rule[64], want[32], modules[512], install[1024];
+    char version[PATH_MAX], lib[PATH_MAX], missing[PATH_MAX], why[1024];
+    info_value(resources, "python_version", want, sizeof want);
+    info_value(resources, "modules", modules, sizeof modules);
+    info_value(resources, "install", install, sizeof install);
+    if (!pick_python(resources, python, sizeof python, rule, sizeof rule)) {
+        snprintf(python_error, sizeof python_error,
+                 "no Python %s found: HELI_FMU_PYTHON is unset, the interpreter recorded at "
+                 "build time is gone and there is no python3 on PATH; install Python %s and "
+                 "run: python%s -m pip install %s, then set HELI_FMU_PYTHON to it",
+                 want, want, want, install);
+    } else if (!run_probe(python, modules, version, lib, missing, sizeof version, why,
+                          sizeof why)) {
+        snprintf(python_error, sizeof python_error, "Python from %s: %s", rule, why);
+    } else if (want[0] != '\0' && strcmp(version, want) != 0) {
+        snprintf(python_error, sizeof python_error,
+                 "%s (from %s) is Python %s, the FMU needs Python %s: set HELI_FMU_PYTHON "
+                 "to a Python %s executable", python, rule, version, want, want);
+    } else if (missing[0] != '\0') {
+        snprintf(python_error, sizeof python_error,
+                 "%s (from %s) lacks the FMU's requirements (%s): run %s -m pip install %s",
+                 python, rule, missing, python, install);
+    } else if (lib[0] == '\0') {
+        snprintf(python_error, sizeof python_error,
+                 "%s (from %s) has no shared libpython%s (built without --enable-shared): "
+                 "set HELI_FMU_PYTHON to a Python built with a shared library", python, rule,
+                 version);
+    } else {
+        void *h = dlopen(lib, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE);
+        py_void_wstr set_program = h ? (py_void_wstr)dlsym(h, "Py_SetProgramName") : NULL;
+        py_void_int init = h ? (py_void_int)dlsym(h, "Py_InitializeEx") : NULL;
+        py_ptr_void save = h ? (py_ptr_void)dlsym(h, "PyEval_SaveThread") : NULL;
+        py_decode decode = h ? (py_decode)dlsym(h, "Py_DecodeLocale") : NULL;
+        py_int_void is_init = h ? (py_int_void)dlsym(h, "Py_IsInitialized") : NULL;
+        if (!set_program || !init || !save || !decode || !is_init) {
+            snprintf(python_error, sizeof python_error, "cannot load %s (%s): %s", lib, rule,
+                     h ? "Python C-API functions missing" : dlerror());
+        } else {
+            /* The program name is the executable's path, so Python finds its prefix and a
+             * virtual environment's pyvenv.cfg as that executable would. It must stay
+             * valid while the interpreter lives: never freed. */
+            wchar_t *program = decode(python, NULL);
+            if (program != NULL)
+                set_program(program);
+            init(0);                 /* no signal handlers: the host owns its signals */
+            if (!is_init()) {
+                snprintf(python_error, sizeof python_error, "Python %s failed to start", lib);
+            } else {
+                save();              /* release the GIL: pythonfmu takes it per call */
+                python_ready = 1;
+            }
+        }
+    }
+    int ok = python_ready;
+    pthread_mutex_unlock(&python_lock);
+    return ok;
+}
+
+/* --------------------------------------------------------- pythonfmu's library */
+static pthread_mutex_t inner_lock = PTHREAD_MUTEX_INITIALIZER;
+static int inner_loaded;
+
+/* The exit-time fault of pythonfmu 0.7.0's library: at exit() the C++ destructor of its
+ * static std::shared_ptr<PyState> runs first (it was registered with __cxa_atexit when
+ * the library loaded), and then its ELF destructor finalizePythonInterpreter() assigns
+ * nullptr to that destroyed shared_ptr, decrementing a reference count in freed memory:
+ * heap corruption, found later by whichever library frees memory next at exit (scipy's
+ * libgfortran in practice: "free(): corrupted unsorted chunks", status 134). The library
+ * has GNU unique symbols, so glibc never unloads it and dlclose cannot fix the order.
+ * The loader calls finalizePythonInterpreter() itself from an exit handler registered
+ * after the library loaded, so it runs before that destructor: the shared_ptr is then
+ * empty when destroyed, and the second call is a no-op. The function is not exported;
+ * it is found in the library's ELF symbol table. */
+static void (*inner_finalize)(void);
+
+/* Address of a (local) function symbol of a loaded library, from its ELF .symtab. */
+static void *local_function(void *handle, const char *file, const char *name)
+{
+    struct link_map *map = NULL;
+    void *found = NULL;
+    if (dlinfo(handle, RTLD_DI_LINKMAP, &map) != 0 || map == NULL)
+        return NULL;
+    int fd = open(file, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return NULL;
+    struct stat st;
+    if (fstat(fd, &st) != 0 || (size_t)st.st_size < sizeof(Elf64_Ehdr)) {
+        close(fd);
+        return NULL;
+    }
+    size_t size = (size_t)st.st_size;
+    const unsigned char *base = mmap(NULL, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    close(fd);
+    if (base == MAP_FAILED)
+        return NULL;
+    const Elf64_Ehdr *eh = (const Elf64_Ehdr *)base;
+    if (memcmp(eh->e_ident, ELFMAG, SELFMAG) == 0 && eh->e_ident[EI_CLASS] == ELFCLASS64 &&
+        eh->e_shoff + (size_t)eh->e_shnum * sizeof(Elf64_Shdr) <= size) {
+        const Elf64_Shdr *sh = (const Elf64_Shdr *)(base + eh->e_shoff);
+        for (int i = 0; i < eh->e_shnum && found == NULL; i++) {
+            if (sh[i].sh_type != SHT_SYMTAB || sh[i].sh_link >= eh->e_shnum)
+                continue;
+            const Elf64_Shdr *strtab = &sh[sh[i].sh_link];
+            if (sh[i].sh_offset + sh[i].sh_size > size ||
+                strtab->sh_offset + strtab->sh_size > size)
+                continue;
+            const Elf64_Sym *sym = (const Elf64_Sym *)(base + sh[i].sh_offset);
+            size_t n = sh[i].sh_size / sizeof(Elf64_Sym);
+            const char *names = (const char *)(base + strtab->sh_offset);
+            for (size_t k = 0; k < n; k++) {
+                if (ELF64_ST_TYPE(sym[k].st_info) == STT_FUNC && sym[k].st_value != 0 &&
+                    sym[k].st_name < strtab->sh_size &&
+                    strcmp(names + sym[k].st_name, name) == 0) {
+                    found = (void *)(map->l_addr + sym[k].st_value);
+                    break;
+                }
+            }
+        }
+    }
+    munmap((void *)base, size);
+    return found;
+}
+
+static void before_exit(void)
+{
+    if (inner_finalize != NULL)
+        inner_finalize();
+}
+
+#define BIND(field, symbol)                                                                  \
+    do {                                                                                     \
+        *(void **)(&inner.field) = dlsym(h, "fmi2" symbol);                                  \
+        if (inner.field == NULL) {                                                           \
+            snprintf(why, why_size, "%s lacks fmi2" symbol, path);                           \
+            return 0;                                                                        \
+        }                                                                                    \
+    } while (0)
+
+static int bind_inner(void *h, const char *path, char *why, size_t why_size)
+{
+    BIND(Instantiate, "Instantiate");
+    BIND(FreeInstance, "FreeInstance");
+    BIND(SetDebugLogging, "SetDebugLogging");
+    BIND(SetupExperiment, "SetupExperiment");
+    BIND(EnterInitializationMode, "EnterInitializationMode");
+    BIND(ExitInitializationMode, "ExitInitializationMode");
+    BIND(Terminate, "Terminate");
+    BIND(Reset, "Reset");
+    BIND(CancelStep, "CancelStep");
+    BIND(GetReal, "GetReal");
+    BIND(GetInteger, "GetInteger");
+    BIND(GetBoolean, "GetBoolean");
+    BIND(GetString, "GetString");
+    BIND(SetReal, "SetReal");
+    BIND(SetInteger, "SetInteger");
+    BIND(SetBoolean, "SetBoolean");
+    BIND(SetString, "SetString");
+    BIND(GetFMUstate, "GetFMUstate");
+    BIND(SetFMUstate, "SetFMUstate");
+    BIND(FreeFMUstate, "FreeFMUstate");
+    BIND(SerializedFMUstateSize, "SerializedFMUstateSize");
+    BIND(SerializeFMUstate, "SerializeFMUstate");
+    BIND(DeSerializeFMUstate, "DeSerializeFMUstate");
+    BIND(DoStep, "DoStep");
+    BIND(GetStatus, "GetStatus");
+    BIND(GetRealStatus, "GetRealStatus");
+    BIND(GetIntegerStatus, "GetIntegerStatus");
+    BIND(GetBooleanStatus, "GetBooleanStatus");
+    BIND(GetStringStatus, "GetStringStatus");
+    return 1;
+}
+
+static int load_inner(char *why, size_t why_size)
+{
+    pthread_mutex_lock(&inner_lock);
+    if (!inner_loaded) {
+        Dl_info self;
+        char path[PATH_MAX];
+        if (!dladdr((void *)&load_inner, &self) || self.dli_fname == NULL) {
+            snprintf(why, why_size, "cannot locate the loader library itself");
+        } else {
+            snprintf(path, sizeof path, "%s", self.dli_fname);
+            char *slash = strrchr(path, '/');
+            size_t used = slash ? (size_t)(slash - path + 1) : 0;
+            snprintf(path + used, sizeof path - used, "%s", INNER_LIBRARY);
+            /* never unloaded: Python may hold pointers into it */
+            void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+            if (h == NULL) {
+                snprintf(why, why_size, "cannot load %s: %s", path, dlerror());
+            } else {
+                inner_loaded = bind_inner(h, path, why, why_size);
+                inner_finalize = (void (*)(void))local_function(h, path,
+                                                                "finalizePythonInterpreter");
+                if (inner_loaded && inner_finalize != NULL)
+                    atexit(before_exit);
+            }
+        }
+    }
+    int ok = inner_loaded;
+    pthread_mutex_unlock(&inner_lock);
+    return ok;
+}
+
+/* ------------------------------------------------------------- fmi2 functions */
+EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
+EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
+
+EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
+                                     fmi2String fmuGUID, fmi2String fmuResourceLocation,
+                                     const fmi2CallbackFunctions *functions,
+                                     fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    char resources[PATH_MAX], why[PATH_MAX + 256], guid[256];
+    const char *name = instanceName ? instanceName : "";
+    if (functions == NULL)
+        return NULL;                      /* nothing to log with; the standard requires it */
+    if (instanceName == NULL || instanceName[0] == '\0') {
+        emit(functions, "", fmi2Error, "logStatusError",
+             "fmi2Instantiate: the instance name is empty");
+        return NULL;
+    }
+    if (fmuType != fmi2CoSimulation) {
+        emit(functions, name, fmi2Error, "logStatusError",
+             "fmi2Instantiate: this FMU supports co-simulation only");
+        return NULL;
+    }
+    const char *bad = uri_to_path(fmuResourceLocation, resources, sizeof resources);
+    if (bad == NULL)
+        bad = check_resources(resources, why, sizeof why);
+    if (bad != NULL) {
+        char text[PATH_MAX + 512];
+        snprintf(text, sizeof text, "fmi2Instantiate: %s (got \"%.300s\")", bad,
+                 fmuResourceLocation ? fmuResourceLocation : "(null)");
+        emit(functions, name, fmi2Error, "logStatusError", text);
+        return NULL;
+    }
+    if (read_guid(resources, guid, sizeof guid) &&
+        (fmuGUID == NULL || strcmp(guid, fmuGUID) != 0)) {
+        char text[1024];
+        snprintf(text, sizeof text, "fmi2Instantiate: GUID \"%.200s\" is not this FMU's "
+                 "(\"%s\"): the host read another model description", fmuGUID ? fmuGUID : "",
+                 guid);
+        emit(functions, name, fmi2Error, "logStatusError", text);
+        return NULL;
+    }
+    if (!ensure_python(resources)) {
+        char text[sizeof python_error + 64];
+        snprintf(text, sizeof text, "fmi2Instantiate: %s", python_error);
+        emit(functions, name, fmi2Error, "logStatusError", text);
+        return NULL;
+    }
+    if (!load_inner(why, sizeof why)) {
+        char text[sizeof why + 64];
+        snprintf(text, sizeof text, "fmi2Instantiate: %s", why);
+        emit(functions, name, fmi2Error, "logStatusError", text);
+        return NULL;
+    }
+    Instance *in = calloc(1, sizeof *in);
+    if (in == NULL || (in->name = strdup(name)) == NULL) {
+        free(in);
+        emit(functions, name, fmi2Error, "logStatusError", "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    in->host = *functions;
+    in->mine = *functions;
+    in->mine.logger = relay_logger;
+    in->mine.componentEnvironment = in;
+    in->logging_on = loggingOn;
+    in->phase = INSTANTIATED;
+    /* pythonfmu strips "file://" and decodes only %20: give it the decoded path */
+    char location[PATH_MAX + 8];
+    snprintf(location, sizeof location, "file://%s", resources);
+    in->c = inner.Instantiate(name, fmuType, fmuGUID, location, &in->mine, visible,
+                              loggingOn);
+    if (in->c == NULL) {
+        logf_(in, fmi2Error, "fmi2Instantiate: the Python slave could not be created (see "
+              "the messages above)");
+        free(in->name);
+        free(in);
+        return NULL;
+    }
+    return in;
+}
+
+/* Refuse a call on a dead instance; 1 if refused. */
+static int dead(Instance *in, const char *fn)
+{
+    if (in->phase != DEAD)
+        return 0;
+    logf_(in, fmi2Error, "%s: the instance failed earlier (Fatal); only fmi2FreeInstance is "
+          "allowed", fn);
+    return 1;
+}
+
+static fmi2Status track(Instance *in, fmi2Status s)
+{
+    if (s == fmi2Fatal)
+        in->phase = DEAD;
+    return s;
+}
+
+#define INSTANCE(fn)                                                                         \
+    Instance *in = (Instance *)c;                                                            \
+    if (in == NULL)                                                                          \
+        return fmi2Error;                                                                    \
+    if (dead(in, fn))                                                                        \
+        return fmi2Error
+
+EXPORT void fmi2FreeInstance(fmi2Component c)
+{
+    Instance *in = (Instance *)c;
+    if (in == NULL)
+        return;
+    /* After a Fatal pythonfmu has already released the instance's Python objects, and
+     * its destructor would release them again (a crash later, at garbage collection):
+     * the small C++ shell is left allocated instead. */
+    if (in->phase != DEAD)
+        inner.FreeInstance(in->c);
+    free(in->name);
+    free(in);
+}
+
+EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n,
+                                      const fmi2String categories[])
+{
+    INSTANCE("fmi2SetDebugLogging");
+    in->logging_on = on;
+    return track(in, inner.SetDebugLogging(in->c, on, n, categories));
+}
+
+EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
+                                      fmi2Real tolerance, fmi2Real startTime,
+                                      fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
+    INSTANCE("fmi2SetupExperiment");
+    if (in->phase != INSTANTIATED) {
+        logf_(in, fmi2Error, "fmi2SetupExperiment: only allowed before initialisation (the "
+              "instance is %s)", PHASE_NAME[in->phase]);
+        return fmi2Error;
+    }
+    if (!isfinite(startTime) || (stopTimeDefined && !isfinite(stopTime)) ||
+        (toleranceDefined && !(isfinite(tolerance) && tolerance > 0.0))) {
+        logf_(in, fmi2Error, "fmi2SetupExperiment: start time %g, stop time %g, tolerance %g: "
+              "each given value must be finite (tolerance > 0)", startTime, stopTime,
+              tolerance);
+        return fmi2Error;
+    }
+    if (stopTimeDefined && stopTime < startTime) {
+        logf_(in, fmi2Error, "fmi2SetupExperiment: stop time %.17g s is before the start "
+              "time %.17g s", stopTime, startTime);
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, inner.SetupExperiment(in->c, toleranceDefined, tolerance,
+                                                    startTime, stopTimeDefined, stopTime));
+    if (s <= fmi2Warning) {
+        in->time = startTime;
+        in->time_known = 1;
+    }
+    return s;
+}
+
+EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
+{
+    INSTANCE("fmi2EnterInitializationMode");
+    if (in->phase != INSTANTIATED) {
+        logf_(in, fmi2Error, "fmi2EnterInitializationMode: the instance is %s",
+              PHASE_NAME[in->phase]);
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, inner.EnterInitializationMode(in->c));
+    if (s <= fmi2Warning)
+        in->phase = INITIALIZATION;
+    return s;
+}
+
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    INSTANCE("fmi2ExitInitializationMode");
+    if (in->phase != INITIALIZATION) {
+        logf_(in, fmi2Error, "fmi2ExitInitializationMode: the instance is %s, not in "
+              "initialisation mode", PHASE_NAME[in->phase]);
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, inner.ExitInitializationMode(in->c));
+    if (s <= fmi2Warning)
+        in->phase = STEPPING;
+    return s;
+}
+
+EXPORT fmi2Status fmi2Terminate(fmi2Component c)
+{
+    INSTANCE("fmi2Terminate");
+    if (in->phase != STEPPING) {
+        logf_(in, fmi2Error, "fmi2Terminate: the instance is %s (terminate follows "
+              "initialisation)", PHASE_NAME[in->phase]);
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, inner.Terminate(in->c));
+    if (s <= fmi2Warning)
+        in->phase = TERMINATED;
+    return s;
+}
+
+EXPORT fmi2Status fmi2Reset(fmi2Component c)
+{
+    INSTANCE("fmi2Reset");
+    fmi2Status s = track(in, inner.Reset(in->c));
+    if (s <= fmi2Warning) {
+        in->phase = INSTANTIATED;
+        in->time_known = 0;
+    }
+    return s;
+}
+
+EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior)
+{
+    INSTANCE("fmi2DoStep");
+    if (in->phase != STEPPING) {
+        logf_(in, fmi2Error, "fmi2DoStep: the instance is %s (steps follow "
+              "fmi2ExitInitializationMode and stop at fmi2Terminate)", PHASE_NAME[in->phase]);
+        return fmi2Error;
+    }
+    if (!isfinite(t) || !isfinite(h) || h <= 0.0) {
+        logf_(in, fmi2Error, "fmi2DoStep: communication point %g s and step %g s must be "
+              "finite, the step > 0", t, h);
+        return fmi2Error;
+    }
+    if (in->time_known) {
+        double tol = 1e-9 * fmax(1.0, fabs(in->time));
+        if (fabs(t - in->time) > tol) {
+            logf_(in, fmi2Error, "fmi2DoStep: communication point %.17g s is not the end of "
+                  "the previous step (%.17g s); restore an FMU state to go back", t, in->time);
+            return fmi2Error;
+        }
+    }
+    fmi2Status s = track(in, inner.DoStep(in->c, t, h, noSetPrior));
+    /* after a Discard the slave may have computed part of the step: the next point is
+     * the master's to choose */
+    in->time = t + h;
+    in->time_known = s <= fmi2Warning;
+    return s;
+}
+
+EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
+{
+    INSTANCE("fmi2CancelStep");
+    return track(in, inner.CancelStep(in->c));
+}
+
+#define GETSET(fname, type, field, ctype)                                                   \
+    EXPORT fmi2Status fname(fmi2Component c, const fmi2ValueReference vr[], size_t n,       \
+                            ctype values[])                                                 \
+    {                                                                                       \
+        INSTANCE(#fname);                                                                   \
+        if (n > 0 && (vr == NULL || values == NULL)) {                                      \
+            logf_(in, fmi2Error, #fname ": %zu value references but a NULL array", n);      \
+            return fmi2Error;                                                               \
+        }                                                                                   \
+        return track(in, inner.field(in->c, vr, n, values));                                \
+    }
+
+GETSET(fmi2GetReal, getr_t, GetReal, fmi2Real)
+GETSET(fmi2GetInteger, geti_t, GetInteger, fmi2Integer)
+GETSET(fmi2GetBoolean, getb_t, GetBoolean, fmi2Boolean)
+GETSET(fmi2GetString, gets_t, GetString, fmi2String)
+GETSET(fmi2SetReal, setr_t, SetReal, const fmi2Real)
+GETSET(fmi2SetInteger, seti_t, SetInteger, const fmi2Integer)
+GETSET(fmi2SetBoolean, setb_t, SetBoolean, const fmi2Boolean)
+GETSET(fmi2SetString, sets_t, SetString, const fmi2String)
+
+EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    INSTANCE("fmi2GetFMUstate");
+    if (state == NULL)
+        return fmi2Error;
+    return track(in, inner.GetFMUstate(in->c, state));
+}
+
+/* A restored state may come from any instance and phase (the slave rebuilds its model
+ * from it, or refuses steps if it was taken before initialisation), so the instance is
+ * stepping again; the next communication point is the state's own time, which only the
+ * slave knows: the time check resumes from the next step. */
+EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
+{
+    INSTANCE("fmi2SetFMUstate");
+    if (state == NULL) {
+        logf_(in, fmi2Error, "fmi2SetFMUstate: the state is NULL");
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, inner.SetFMUstate(in->c, state));
+    if (s <= fmi2Warning) {
+        in->time_known = 0;
+        in->phase = STEPPING;
+    }
+    return s;
+}
+
+EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    INSTANCE("fmi2FreeFMUstate");
+    if (state == NULL || *state == NULL)
+        return fmi2OK;
+    return track(in, inner.FreeFMUstate(in->c, state));
+}
+
+EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state,
+                                             size_t *size)
+{
+    INSTANCE("fmi2SerializedFMUstateSize");
+    if (state == NULL || size == NULL)
+        return fmi2Error;
+    return track(in, inner.SerializedFMUstateSize(in->c, state, size));
+}
+
+EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state,
+                                        fmi2Byte bytes[], size_t size)
+{
+    INSTANCE("fmi2SerializeFMUstate");
+    if (state == NULL || bytes == NULL)
+        return fmi2Error;
+    return track(in, inner.SerializeFMUstate(in->c, state, bytes, size));
+}
+
+EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[],
+                                          size_t size, fmi2FMUstate *state)
+{
+    INSTANCE("fmi2DeSerializeFMUstate");
+    if (bytes == NULL || state == NULL)
+        return fmi2Error;
+    return track(in, inner.DeSerializeFMUstate(in->c, bytes, size, state));
+}
+
+EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind k, fmi2Status *v)
+{
+    INSTANCE("fmi2GetStatus");
+    return track(in, inner.GetStatus(in->c, k, v));
+}
+
+EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind k, fmi2Real *v)
+{
+    INSTANCE("fmi2GetRealStatus");
+    return track(in, inner.GetRealStatus(in->c, k, v));
+}
+
+EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind k,
+                                       fmi2Integer *v)
+{
+    INSTANCE("fmi2GetIntegerStatus");
+    return track(in, inner.GetIntegerStatus(in->c, k, v));
+}
+
+EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind k,
+                                       fmi2Boolean *v)
+{
+    INSTANCE("fmi2GetBooleanStatus");
+    return track(in, inner.GetBooleanStatus(in->c, k, v));
+}
+
+EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind k,
+                                      fmi2String *v)
+{
+    INSTANCE("fmi2GetStringStatus");
+    return track(in, inner.GetStringStatus(in->c, k, v));
+}
+
+/* Model-exchange and derivative functions pythonfmu does not implement. */
+EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[],
+                                               size_t nu, const fmi2ValueReference z[],
+                                               size_t nz, const fmi2Real dv[], fmi2Real dz[])
+{
+    (void)u; (void)nu; (void)z; (void)nz; (void)dv; (void)dz;
+    INSTANCE("fmi2GetDirectionalDerivative");
+    logf_(in, fmi2Error, "fmi2GetDirectionalDerivative is not provided by this FMU");
+    return fmi2Error;
+}
+
+EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
+                                              size_t n, const fmi2Integer order[],
+                                              const fmi2Real value[])
+{
+    (void)vr; (void)n; (void)order; (void)value;
+    INSTANCE("fmi2SetRealInputDerivatives");
+    logf_(in, fmi2Error, "fmi2SetRealInputDerivatives is not provided by this FMU "
+          "(canInterpolateInputs is false)");
+    return fmi2Error;
+}
+
+EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[],
+                                               size_t n, const fmi2Integer order[],
+                                               fmi2Real value[])
+{
+    (void)vr; (void)n; (void)order; (void)value;
+    INSTANCE("fmi2GetRealOutputDerivatives");
+    logf_(in, fmi2Error, "fmi2GetRealOutputDerivatives is not provided by this FMU "
+          "(maxOutputDerivativeOrder is 0)");
+    return fmi2Error;
+}
