@@ -1,0 +1,183 @@
+/* A minimal FMI 2.0 co-simulation host in C, as a C/C++ tool would be: dlopen the FMU's
+ * binary, instantiate N instances, set up, initialise, step, read outputs, terminate,
+ * free, dlclose, and return from main normally.
+ *
+ *   c_host UNZIPDIR MODEL_ID GUID INSTANCES STEPS H [--uri=URI] [--set=VR:VALUE@N] NAME=VR ...
+ *
+ * --uri replaces the resource location (default file://UNZIPDIR/resources); --set sets the
+ * Real VR to VALUE before step N (repeatable, at most 8).
+ * Prints every log message as "LOG <status> <message>", then for each instance and each
+ * NAME=VR one line "VALUE <instance> <name> <value %.17g>". A call that does not return
+ * fmi2OK prints "FAIL <call> <status>" and the host stops using that instance. A NULL
+ * from fmi2Instantiate prints "INSTANTIATE_NULL <instance>". The exit status is 0 when
+ * the host itself worked (whatever the FMU answered), 2 on a usage or dlopen error.
+ */
+#include <dlfcn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status;
+typedef void (*logger_t)(void *, const char *, fmi2Status, const char *, const char *, ...);
+typedef struct {
+    logger_t logger;
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} callbacks_t;
+typedef fmi2Component (*instantiate_t)(const char *, int, const char *, const char *,
+                                       const callbacks_t *, int, int);
+typedef fmi2Status (*setup_t)(fmi2Component, int, double, double, int, double);
+typedef fmi2Status (*plain_t)(fmi2Component);
+typedef fmi2Status (*step_t)(fmi2Component, double, double, int);
+typedef fmi2Status (*getr_t)(fmi2Component, const fmi2ValueReference *, size_t, double *);
+typedef fmi2Status (*setr_t)(fmi2Component, const fmi2ValueReference *, size_t,
+                             const double *);
+typedef void (*free_t)(fmi2Component);
+
+static void logger(void *env, const char *name, fmi2Status status, const char *category,
+                   const char *message, ...)
+{
+    char text[4096];
+    va_list ap;
+    (void)env;
+    (void)category;
+    va_start(ap, message);
+    vsnprintf(text, sizeof text, message, ap);
+    va_end(ap);
+    for (char *p = text; *p; p++)
+        if (*p == '\n')
+            *p = ' ';
+    printf("LOG %d %s: %s\n", status, name, text);
+    fflush(stdout);
+}
+
+#define MAX_INSTANCES 4
+#define MAX_VARS 32
+
+int main(int argc, char **argv)
+{
+    if (argc < 7) {
+        fprintf(stderr, "usage: c_host UNZIPDIR MODEL_ID GUID INSTANCES STEPS H "
+                        "[--uri=URI] NAME=VR ...\n");
+        return 2;
+    }
+    const char *dir = argv[1], *id = argv[2], *guid = argv[3];
+    int instances = atoi(argv[4]), steps = atoi(argv[5]);
+    double h = atof(argv[6]);
+    char uri[8192], lib[8192];
+    snprintf(uri, sizeof uri, "file://%s/resources", dir);
+    const char *names[MAX_VARS];
+    fmi2ValueReference vrs[MAX_VARS];
+    size_t nvars = 0;
+    fmi2ValueReference set_vr[8];
+    double set_value[8];
+    int set_step[8], nsets = 0;
+    for (int i = 7; i < argc; i++) {
+        if (strncmp(argv[i], "--uri=", 6) == 0) {
+            snprintf(uri, sizeof uri, "%s", argv[i] + 6);
+            continue;
+        }
+        if (strncmp(argv[i], "--set=", 6) == 0 && nsets < 8) {
+            if (sscanf(argv[i] + 6, "%u:%lf@%d", &set_vr[nsets], &set_value[nsets],
+                       &set_step[nsets]) != 3)
+                return 2;
+            nsets++;
+            continue;
+        }
+        char *eq = strchr(argv[i], '=');
+        if (eq == NULL || nvars == MAX_VARS)
+            return 2;
+        *eq = '\0';
+        names[nvars] = argv[i];
+        vrs[nvars++] = (fmi2ValueReference)strtoul(eq + 1, NULL, 10);
+    }
+    if (instances < 1 || instances > MAX_INSTANCES)
+        return 2;
+    snprintf(lib, sizeof lib, "%s/binaries/linux64/%s.so", dir, id);
+    void *h_lib = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
+    if (h_lib == NULL) {
+        fprintf(stderr, "dlopen %s: %s\n", lib, dlerror());
+        return 2;
+    }
+    instantiate_t instantiate = (instantiate_t)dlsym(h_lib, "fmi2Instantiate");
+    setup_t setup = (setup_t)dlsym(h_lib, "fmi2SetupExperiment");
+    plain_t enter = (plain_t)dlsym(h_lib, "fmi2EnterInitializationMode");
+    plain_t exit_init = (plain_t)dlsym(h_lib, "fmi2ExitInitializationMode");
+    plain_t terminate = (plain_t)dlsym(h_lib, "fmi2Terminate");
+    step_t do_step = (step_t)dlsym(h_lib, "fmi2DoStep");
+    getr_t get_real = (getr_t)dlsym(h_lib, "fmi2GetReal");
+    setr_t set_real = (setr_t)dlsym(h_lib, "fmi2SetReal");
+    free_t free_instance = (free_t)dlsym(h_lib, "fmi2FreeInstance");
+    if (!instantiate || !setup || !enter || !exit_init || !terminate || !do_step ||
+        !get_real || !set_real || !free_instance) {
+        fprintf(stderr, "%s lacks an fmi2 function\n", lib);
+        return 2;
+    }
+    callbacks_t cb = {logger, calloc, free, NULL, NULL};
+    fmi2Component c[MAX_INSTANCES] = {0};
+    int ok[MAX_INSTANCES] = {0};
+    for (int k = 0; k < instances; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "inst%d", k);
+        c[k] = instantiate(name, 1, guid, uri, &cb, 0, 1);
+        if (c[k] == NULL) {
+            printf("INSTANTIATE_NULL %d\n", k);
+            continue;
+        }
+        fmi2Status s;
+        ok[k] = 1;
+        if ((s = setup(c[k], 0, 0.0, 0.0, 1, steps * h)) != 0) {
+            printf("FAIL fmi2SetupExperiment %d\n", s);
+            ok[k] = 0;
+        } else if ((s = enter(c[k])) != 0) {
+            printf("FAIL fmi2EnterInitializationMode %d\n", s);
+            ok[k] = 0;
+        } else if ((s = exit_init(c[k])) != 0) {
+            printf("FAIL fmi2ExitInitializationMode %d\n", s);
+            ok[k] = 0;
+        }
+    }
+    /* instances step in turn, as a master does */
+    for (int n = 0; n < steps; n++)
+        for (int k = 0; k < instances; k++) {
+            if (!ok[k])
+                continue;
+            fmi2Status s = 0;
+            for (int j = 0; j < nsets && s == 0; j++)
+                if (set_step[j] == n && (s = set_real(c[k], &set_vr[j], 1, &set_value[j])) != 0)
+                    printf("FAIL fmi2SetReal %d at step %d\n", s, n);
+            if (s == 0)
+                s = do_step(c[k], n * h, h, 1);
+            if (s != 0) {
+                printf("FAIL fmi2DoStep %d at step %d\n", s, n);
+                ok[k] = 0;
+            }
+        }
+    for (int k = 0; k < instances; k++) {
+        if (c[k] == NULL)
+            continue;
+        if (ok[k] && nvars > 0) {
+            double values[MAX_VARS];
+            fmi2Status s = get_real(c[k], vrs, nvars, values);
+            if (s != 0)
+                printf("FAIL fmi2GetReal %d\n", s);
+            else
+                for (size_t i = 0; i < nvars; i++)
+                    printf("VALUE %d %s %.17g\n", k, names[i], values[i]);
+        }
+        if (ok[k]) {
+            fmi2Status s = terminate(c[k]);
+            if (s != 0)
+                printf("FAIL fmi2Terminate %d\n", s);
+        }
+        free_instance(c[k]);
+    }
+    fflush(stdout);
+    dlclose(h_lib);
+    return 0;
+}
