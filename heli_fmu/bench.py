@@ -114,7 +114,8 @@ s.enterInitializationMode()
 s.exitInitializationMode()
 t1 = time.perf_counter()
 print(json.dumps(t1 - t0))
-sys.stdout.flush(); os._exit(0)
+s.terminate()
+s.freeInstance()
 """
 
 

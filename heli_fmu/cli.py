@@ -167,13 +167,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_reproduce)
 
     from .fmu import harness
-    from .ssp import runner
+    from .ssp import ecos, runner
     harness.add_commands(sub)
     runner.add_commands(sub)
+    ecos.add_commands(sub)
     return ap
 
 
 def main(argv=None) -> int:
+    from .fmu.harness import FMURunError
     from .simulate import SimulationDiverged
     from .trim import TrimError
     ap = build_parser()
@@ -186,7 +188,7 @@ def main(argv=None) -> int:
     except (CLIError, ConfigError) as exc:
         print(f"heli-fmu: error: {exc}", file=sys.stderr)
         return 2
-    except (TrimError, SimulationDiverged) as exc:
+    except (TrimError, SimulationDiverged, FMURunError) as exc:
         print(f"heli-fmu: error: {exc}", file=sys.stderr)
         return 1
     except OSError as exc:
@@ -197,4 +199,7 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # run the importable module's main, so that its CLIError is the one other modules
+    # raise (python -m would otherwise make this file a second module, __main__)
+    from heli_fmu.cli import main as _main
+    sys.exit(_main())

@@ -29,22 +29,3 @@ def get_model():
 @pytest.fixture(scope="session")
 def get_trim():
     return trimmed
-
-
-# --- exit-time abort workaround (FMU tests) ----------------------------------------
-# pythonfmu 0.7.0's library destructor (finalizePythonInterpreter) can read freed memory
-# when a process that loaded a pythonfmu FMU exits ("corrupted double-linked list",
-# exit status 134, after every test passed). Leave pytest without running the C exit
-# handlers, keeping pytest's exit status. HELI_FMU_NO_HARD_EXIT=1 turns this off.
-def pytest_sessionfinish(session, exitstatus):
-    session.config._heli_fmu_exitstatus = exitstatus
-
-
-def pytest_unconfigure(config):
-    import os
-    import sys
-    status = getattr(config, "_heli_fmu_exitstatus", None)
-    if status is not None and os.environ.get("HELI_FMU_NO_HARD_EXIT", "") in ("", "0"):
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(int(status))

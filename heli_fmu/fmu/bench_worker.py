@@ -185,6 +185,4 @@ if __name__ == "__main__":
     except Exception as exc:            # one line for the benchmark to report
         print(f"bench worker: {type(exc).__name__}: {exc}", file=sys.stderr)
         code = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    sys.exit(code)

@@ -7,9 +7,7 @@ what runs is the heli_fmu copy bundled in the FMU, not the installed one::
     python fmu_worker.py warm FMU                  # instantiate, initialise, a few steps
     python fmu_worker.py cosim CASE.json OUT.npz   # libcosimpy run (use the OSP variant)
 
-This file imports only the standard library, numpy, fmpy and libcosimpy. A process that
-loaded a pythonfmu FMU can abort at exit (heap corruption in pythonfmu 0.7.0's library
-destructor), so the script ends with ``os._exit`` after flushing.
+This file imports only the standard library, numpy, fmpy and libcosimpy.
 
 A case is a JSON object: ``fmu`` (path), ``duration`` and ``comm_step`` (s),
 ``start_values`` (FMU variable name -> value, SI; enumerations as integers), ``steps``
@@ -160,12 +158,6 @@ def warm(fmu_path: str) -> None:
             raise RuntimeError(out["error"])
 
 
-def hard_exit(code: int) -> None:
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
-
-
 def _save(path: str, results: list) -> None:
     arrays = {}
     meta = []
@@ -201,4 +193,4 @@ if __name__ == "__main__":
     except Exception as exc:  # noqa: BLE001 - one line for the parent process
         print(f"fmu_worker: {type(exc).__name__}: {exc}", file=sys.stderr)
         code = 1
-    hard_exit(code)
+    sys.exit(code)

@@ -9,8 +9,7 @@ A case holds the controls at trim (the FMU's inputs are offsets from trim, the d
 ``inputs_are_offsets = true``) and adds steps of given sizes at given times. ``fmu-run``
 loads the FMU in its own process; ``validate-fmu`` runs the FMU cases in a fresh process
 (fmu_worker.py, which never imports heli_fmu, so the FMU's bundled copy is what runs)
-and the native cases here. Both commands leave through ``os._exit`` after flushing:
-pythonfmu 0.7.0 can corrupt the heap at process exit.
+and the native cases here.
 """
 
 from __future__ import annotations
@@ -18,7 +17,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import shutil
 import subprocess
 import sys
@@ -319,28 +317,15 @@ def cmd_validate_fmu(args) -> int:
     return 0 if report.ok else 1
 
 
-def _leaving_hard(func):
-    """Run a command that loads an FMU, print errors as cli.main does, and leave through
-    os._exit (pythonfmu 0.7.0 can abort the process in its exit-time destructor).
-    HELI_FMU_NO_HARD_EXIT=1 returns normally instead (for debugging)."""
+def _value_errors_as_cli_errors(func):
+    """A command whose bad values surface as ValueError (fmpy, the slave's checks): one
+    line and exit status 2 through cli.main, like every other bad input."""
     def run(args) -> int:
         from ..cli import CLIError
-        from ..config import ConfigError
-        from ..simulate import SimulationDiverged
-        from ..trim import TrimError
         try:
-            code = func(args)
-        except (CLIError, ConfigError, ValueError, OSError) as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            code = 2
-        except (FMURunError, TrimError, SimulationDiverged) as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            code = 1
-        except KeyboardInterrupt:
-            code = 130
-        if os.environ.get("HELI_FMU_NO_HARD_EXIT", "") not in ("", "0"):
-            return code
-        fmu_worker.hard_exit(code)
+            return func(args)
+        except ValueError as exc:
+            raise CLIError(str(exc)) from None
     return run
 
 
@@ -367,7 +352,7 @@ def add_commands(sub) -> None:
     p.add_argument("--output", required=True, help="CSV file (columns as heli-fmu simulate)")
     p.add_argument("--cross-check", metavar="DIR",
                    help="also write an FMI cross-check folder (default parameters only)")
-    p.set_defaults(func=_leaving_hard(cmd_fmu_run))
+    p.set_defaults(func=_value_errors_as_cli_errors(cmd_fmu_run))
 
     p = sub.add_parser("validate-fmu", help="FMU against the native model (largest "
                                             "difference per output)")
@@ -376,4 +361,4 @@ def add_commands(sub) -> None:
                    help=f"relative to the output's scale (default {TOLERANCE:g})")
     p.add_argument("--cross-check", metavar="DIR",
                    help="also write the FMI cross-check folder of the hover collective step")
-    p.set_defaults(func=_leaving_hard(cmd_validate_fmu))
+    p.set_defaults(func=_value_errors_as_cli_errors(cmd_validate_fmu))

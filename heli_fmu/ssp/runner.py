@@ -22,9 +22,6 @@
 Timing: libcosim steps all components from t, then copies outputs to inputs. ControlInputs
 publishes the input law at the end of its step, so over [t, t + h) the Helicopter holds the
 law's value at t: no delay with respect to a single-FMU run with the same input.
-
-The process ends with ``os._exit`` after the CSV is written (pythonfmu's library can abort
-at interpreter exit; see README.md, "SSP system integration").
 """
 
 from __future__ import annotations
@@ -387,9 +384,7 @@ def cmd_ssp_run(args) -> int:
         print(f"wrote {args.output}: {len(result.rows)} rows, {len(result.columns)} columns"
               + (f" (pass 1 trim: {trims})" if trims else ""))
         code = 0
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)      # pythonfmu's library destructor can abort at a normal exit
+    return code
 
 
 def add_commands(sub) -> None:
@@ -426,6 +421,4 @@ if __name__ == "__main__":
         except SSPError as exc:
             print(f"error: {exc}", file=sys.stderr)
             code = 2
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    sys.exit(code)

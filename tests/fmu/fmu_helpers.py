@@ -3,8 +3,6 @@ probes run in a fresh process use the FMU's bundled copy)."""
 
 from __future__ import annotations
 
-import os
-import sys
 from ctypes import byref
 
 from fmpy import extract, read_model_description
@@ -67,8 +65,3 @@ class Slave:
     def messages(self, status=None):
         return [m for s, m in self.log if status is None or s == status]
 
-
-def hard_exit(code=0):
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)

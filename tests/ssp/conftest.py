@@ -20,15 +20,16 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 
 
-def run(cmd, timeout=600, **kw):
+def run(cmd, timeout=600, cwd=REPO, **kw):
     env = dict(os.environ)
     env.setdefault("PYTHONUNBUFFERED", "1")
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=REPO,
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd,
                           env=env, **kw)
 
 
-def heli_fmu_cli(*args, timeout=600):
-    return run([sys.executable, "-m", "heli_fmu.cli", *map(str, args)], timeout=timeout)
+def heli_fmu_cli(*args, timeout=600, cwd=REPO):
+    return run([sys.executable, "-m", "heli_fmu.cli", *map(str, args)], timeout=timeout,
+               cwd=cwd)
 
 
 @pytest.fixture(scope="session")

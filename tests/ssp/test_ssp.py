@@ -5,11 +5,7 @@ from __future__ import annotations
 
 import csv
 import math
-import os
-import shutil
-import subprocess
 import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
@@ -192,7 +188,6 @@ r = simulate_fmu(sys.argv[1], stop_time=4.0, output_interval=0.01,
                                "input_time": 0.5, "input_size": 0.02, "input_width": 0.3,
                                "trim_theta_1s": 0.1})
 print(json.dumps({n: r[n].tolist() for n in r.dtype.names}))
-sys.stdout.flush(); os._exit(0)
 """
 
 
@@ -211,37 +206,16 @@ def test_control_inputs_follow_the_native_shapes(ssp_dist, kind, shape):
 
 # --- second engine: Ecos (ecospy), from a C++ host ---------------------------------------------
 
-def _ecos_binary(tmp_path) -> Path:
-    import ecospy                      # in the test extras, with tbb for libtbb.so.12
-    src = Path(ecospy.__file__).parent / "binaries" / "ecos"
-    exe = tmp_path / "ecos"
-    shutil.copyfile(src, exe)          # pip does not keep the executable bit
-    exe.chmod(0o755)
-    return exe
-
-
-def ecos_env() -> dict:
-    env = dict(os.environ)
-    libpython = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("INSTSONAME")
-    env["LD_PRELOAD"] = str(libpython)                       # the FMUs' Python, embedded
-    env["LD_LIBRARY_PATH"] = os.pathsep.join(                # libtbb.so.12 of PyPI's tbb
-        [str(Path(sys.prefix) / "lib"), env.get("LD_LIBRARY_PATH", "")])
-    env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
-    return env
-
-
 def test_ecos_runs_the_archive_like_libcosim(ssp_dist, tmp_path):
     """Ecos (C++ host) with the case's named parameter set: the body states equal
     libcosim's to the precision of Ecos' CSV (6 decimals). The case sets non-default
     Integers (updated_drees inflow, lateral cyclic), so the Integer parameters are applied."""
-    exe = _ecos_binary(tmp_path)
     name = "fig11_lateral_cyclic_mu010_updated_drees"
     work = tmp_path / "ecos_out"
     work.mkdir()
-    p = subprocess.run([str(exe), "simulate", "--path", str(ssp_dist / f"{name}.ssp"),
-                        "--stepSize", "0.01", "--stopTime", "1", "--parameterSet", name,
-                        "-l", "warn"], cwd=work, env=ecos_env(), capture_output=True,
-                       text=True, timeout=600)
+    p = heli_fmu_cli("ecos", "simulate", "--path", ssp_dist / f"{name}.ssp", "--stepSize",
+                     "0.01", "--stopTime", "1", "--parameterSet", name, "-l", "warn",
+                     cwd=work)
     assert p.returncode == 0, p.stdout + p.stderr
     e = read_csv(work / f"{name}.csv")
     p = heli_fmu_cli("ssp-run", ssp_dist / f"{name}.ssp", "--output", tmp_path / "l.csv",

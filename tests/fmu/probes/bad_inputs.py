@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fmu_helpers import Slave, hard_exit  # noqa: E402
+from fmu_helpers import Slave  # noqa: E402
 
 fmu_path, out_path = sys.argv[1:3]
 H = 0.01
@@ -77,4 +77,3 @@ s.fmu.terminate()
 s.fmu.freeInstance()
 
 Path(out_path).write_text(json.dumps(results))
-hard_exit(0)
