@@ -37,13 +37,37 @@ def _cache_root() -> Path:
     return Path(base) / "heli-fmu"
 
 
+def _copy_is_whole(resources: Path, target: Path) -> bool:
+    """Every source file of the bundled package is in the copy, byte for byte (numba's
+    cache files are not compared: numba adds its own there)."""
+    src = resources / "heli_fmu"
+    for f in src.rglob("*"):
+        if f.is_file() and "__pycache__" not in f.parts:
+            other = target / "heli_fmu" / f.relative_to(src)
+            try:
+                if other.stat().st_size != f.stat().st_size or \
+                        other.read_bytes() != f.read_bytes():
+                    return False
+            except OSError:
+                return False
+    return True
+
+
 def _install_copy(resources: Path, digest: str) -> Path:
-    """<cache>/<digest>, containing heli_fmu/; created atomically (temp dir + rename)."""
+    """<cache>/<digest>, containing heli_fmu/; created atomically (temp dir + rename). A
+    copy that is not whole (damaged, half-deleted) is moved aside and made again."""
     root = _cache_root()
     target = root / digest
-    if (target / "heli_fmu" / "__init__.py").is_file():
+    if _copy_is_whole(resources, target):
         return target
     root.mkdir(parents=True, exist_ok=True)
+    if target.exists():
+        damaged = Path(tempfile.mkdtemp(prefix=f".{digest}-damaged-", dir=root))
+        try:
+            os.rename(target, damaged / "copy")
+        except OSError:
+            pass                          # another process moved or replaced it first
+        shutil.rmtree(damaged, ignore_errors=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{digest}-", dir=root))
     try:
         # numba's cache files (__pycache__/*.nbi, *.nbc) come along: the build adds those
@@ -53,7 +77,7 @@ def _install_copy(resources: Path, digest: str) -> Path:
         try:
             os.rename(tmp, target)
         except OSError:
-            if not (target / "heli_fmu" / "__init__.py").is_file():
+            if not _copy_is_whole(resources, target):
                 raise
     finally:
         if tmp.exists():
@@ -98,3 +122,12 @@ class Helicopter(HelicopterAdapter):
     """The FMU model class (modelName and modelIdentifier ``Helicopter``)."""
 
     package_origin = _ORIGIN
+
+
+def heli_fmu_state_problem(state):
+    """Why a state (serialized bytes or a state object) is not this FMU's, or None; the
+    FMU's loader asks before it hands a state to pythonfmu (see fmu/loader)."""
+    from heli_fmu.fmu.slave import serialized_state_problem, state_problem
+    if isinstance(state, (bytes, bytearray)):
+        return serialized_state_problem(bytes(state))
+    return state_problem(state)

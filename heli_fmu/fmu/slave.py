@@ -30,6 +30,7 @@ parameters skips parsing the helicopter data again; and the output pickers of
 
 from __future__ import annotations
 
+import json
 import math
 from collections import OrderedDict
 from operator import itemgetter
@@ -105,6 +106,96 @@ def _output_picker(vrs: tuple):
 
 class FMUParameterError(ValueError):
     """A parameter set the FMU cannot run; the message is the one-line reason."""
+
+
+class FMUStateError(ValueError):
+    """A serialized or restored FMU state that is not one this FMU wrote."""
+
+
+#: largest serialized state accepted, bytes (a real one is about 5 kB)
+MAX_STATE_BYTES = 1 << 20
+_STATE_KEYS = {"values", "built_from", "sim", "trim", "input_errors", "diverged",
+               "outputs_stale", "outputs"}
+_TRIM_KEYS = {"controls", "theta", "phi", "x0", "residual", "iterations", "trim_controls"}
+_TYPES = {v.name: v.python_type for v in I.VARIABLES}
+_INPUTS = {v.name for v in I.VARIABLES if v.causality == I.INPUT}
+
+
+def _is_real(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _reals(x, n: int) -> bool:
+    return isinstance(x, list) and len(x) == n and all(_is_real(v) for v in x)
+
+
+def _value_problem(name: str, value) -> str | None:
+    t = _TYPES[name]
+    if t is bool:
+        ok = isinstance(value, bool)
+    elif t is int:
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    else:
+        ok = _is_real(value)
+    return None if ok else f"{name} = {value!r:.60} is not a finite {t.__name__}"
+
+
+def state_problem(state) -> str | None:
+    """Why ``state`` is not an FMU state of this FMU (types, lengths, finiteness, the
+    parameters it was built from), or None."""
+    if not isinstance(state, dict) or set(state) != _STATE_KEYS:
+        keys = sorted(state) if isinstance(state, dict) else type(state).__name__
+        return f"not a Helicopter FMU state (keys {keys!r:.120})"
+    values = state["values"]
+    if not isinstance(values, dict) or set(values) != set(_TYPES):
+        return "its variable values do not match this FMU's variables"
+    for name, value in values.items():
+        bad = _value_problem(name, value)
+        if bad:
+            return bad
+    started = state["sim"] is not None
+    if started != (state["built_from"] is not None) or started != (state["trim"] is not None):
+        return "its simulator, trim and parameters are not all present or all absent"
+    if started:
+        built = state["built_from"]
+        if not isinstance(built, dict) or set(built) != set(_PARAMETERS):
+            return "the parameters it was built from do not match this FMU's parameters"
+        for name, value in built.items():
+            bad = _value_problem(name, value)
+            if bad:
+                return f"built from {bad}"
+        if not _reals(state["sim"], C.N_STATES + 5):
+            return f"its simulator state is not {C.N_STATES + 5} finite numbers"
+        trim = state["trim"]
+        if not isinstance(trim, dict) or set(trim) != _TRIM_KEYS:
+            return "its trim record is incomplete"
+        if not (_reals(trim["controls"], 4) and _reals(trim["trim_controls"], 4)
+                and _reals(trim["x0"], C.N_STATES) and _is_real(trim["theta"])
+                and _is_real(trim["phi"]) and _is_real(trim["residual"])
+                and isinstance(trim["iterations"], int)):
+            return "its trim record has wrong types, lengths or non-finite numbers"
+    errors = state["input_errors"]
+    if not isinstance(errors, dict) or not set(errors) <= _INPUTS or \
+            not all(isinstance(m, str) for m in errors.values()):
+        return "its input errors are not input names with messages"
+    if not (state["diverged"] is None or isinstance(state["diverged"], str)):
+        return "its divergence flag is not a message or null"
+    if not isinstance(state["outputs_stale"], bool):
+        return "its outputs_stale flag is not a boolean"
+    if not (state["outputs"] is None or _reals(state["outputs"], len(C.OUTPUT_NAMES))):
+        return f"its outputs are not {len(C.OUTPUT_NAMES)} finite numbers"
+    return None
+
+
+def serialized_state_problem(data: bytes) -> str | None:
+    """Why ``data`` is not a serialized state of this FMU, or None (see state_problem)."""
+    if len(data) > MAX_STATE_BYTES:
+        return f"{len(data)} bytes is more than a state of this FMU ({MAX_STATE_BYTES})"
+    try:
+        state = json.loads(bytes(data).decode("utf-8"))
+    except (UnicodeDecodeError, ValueError) as exc:
+        return f"not a serialized Helicopter FMU state (JSON: {exc})"
+    return state_problem(state)
 
 
 class HelicopterAdapter(Fmi2Slave):
@@ -290,6 +381,11 @@ class HelicopterAdapter(Fmi2Slave):
         sim = self._sim
         if sim is None or self._diverged is not None or self._input_errors:
             return self._refuse_step(current_time)
+        if not 0.0 < step_size <= I.MAX_COMMUNICATION_STEP:
+            self._log(f"do_step at t = {current_time:.6g} s refused: the communication step "
+                      f"{step_size!r} s is not in (0, {I.MAX_COMMUNICATION_STEP:g}] s",
+                      Fmi2Status.discard)
+            return False
         if self._outputs_stale:
             self._apply_inputs()
         try:
@@ -319,6 +415,13 @@ class HelicopterAdapter(Fmi2Slave):
         return False
 
     # ----------------------------------------------------------- FMU state
+    @staticmethod
+    def _fmu_state_from_bytes(state: bytes):
+        bad = serialized_state_problem(state)
+        if bad:
+            raise FMUStateError(f"fmi2DeSerializeFMUstate: {bad}")
+        return json.loads(bytes(state).decode("utf-8"))
+
     def _get_fmu_state(self):
         """All variable values, the simulator state (x, controls, time), the trim it
         started from, and the error flags; JSON-safe (floats round-trip exactly)."""
@@ -339,6 +442,9 @@ class HelicopterAdapter(Fmi2Slave):
 
     def _set_fmu_state(self, state):
         # never mutate `state`: the host may restore it many times
+        bad = state_problem(state)
+        if bad:
+            raise FMUStateError(f"fmi2SetFMUstate: {bad}")
         values = dict(state["values"])
         built_from = state["built_from"]
         if state["sim"] is None:

@@ -1,7 +1,12 @@
-"""Test helpers: an fmpy FMU2Slave with its log captured (no heli_fmu import here, so the
-probes run in a fresh process use the FMU's bundled copy)."""
+"""Test helpers: an fmpy FMU2Slave with its log captured, and the C host's runner (no
+heli_fmu import here, so the probes run in a fresh process use the FMU's bundled copy)."""
 
 from __future__ import annotations
+
+import os
+import subprocess
+import zipfile
+from pathlib import Path
 
 from ctypes import byref
 
@@ -17,7 +22,7 @@ LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 class Slave:
     """One instance; .vr by name, .log [(status, message)], .call() -> status or None."""
 
-    def __init__(self, fmu_path, name="inst"):
+    def __init__(self, fmu_path, name="inst", guid=None):
         self.md = read_model_description(str(fmu_path))
         self.dir = extract(str(fmu_path))
         self.log = []
@@ -30,7 +35,7 @@ class Slave:
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(byref(self.callbacks))
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+        self.fmu = FMU2Slave(guid=guid or self.md.guid, unzipDirectory=self.dir,
                              modelIdentifier=self.md.coSimulation.modelIdentifier,
                              instanceName=name)
         self.fmu.instantiate(callbacks=self.callbacks, loggingOn=True)
@@ -65,3 +70,22 @@ class Slave:
     def messages(self, status=None):
         return [m for s, m in self.log if status is None or s == status]
 
+
+def extract_fmu(fmu, dest) -> dict:
+    """Unzip an FMU; its folder, model identifier, GUID and value references."""
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(dest)
+    md = read_model_description(str(fmu))
+    return {"dir": Path(dest), "id": md.coSimulation.modelIdentifier, "guid": md.guid,
+            "vr": {v.name: v.valueReference for v in md.modelVariables}}
+
+
+def run_c_host(host, fmu: dict, instances=1, steps=5, h=0.01, extra=(), env=None):
+    """(exit status, stdout lines, stderr) of tests/fmu/c_host in a bare environment
+    (env -i with only PATH=/usr/bin:/bin, HOME and ``env``)."""
+    base = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
+    args = [str(host), str(fmu["dir"]), fmu["id"], fmu["guid"], str(instances), str(steps),
+            repr(h), *extra]
+    p = subprocess.run(["env", "-i", *(f"{k}={v}" for k, v in {**base, **(env or {})}.items()),
+                        *args], capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout.splitlines(), p.stderr

@@ -6,52 +6,18 @@ PATH=/usr/bin:/bin and HOME, steps it 500 times, and must exit 0 with nothing on
 from __future__ import annotations
 
 import math
-import os
-import shutil
 import subprocess
 import sys
-import zipfile
-from pathlib import Path
 
 import pytest
-from fmpy import read_model_description
+from fmu_helpers import extract_fmu as extract
+from fmu_helpers import run_c_host
 
 from heli_fmu.fmu import harness
 
-SOURCE = Path(__file__).resolve().parent / "c_host" / "c_host.c"
 STEPS, H = 500, 0.01
 STEP_AT = 50                       # theta_1s offset of 1 deg before step 50 (t = 0.5 s)
 COMPARED = ("u", "w", "q", "theta")
-
-
-@pytest.fixture(scope="module")
-def c_host(tmp_path_factory) -> Path:
-    cc = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no system C compiler (cc or gcc) to build the C host")
-    exe = tmp_path_factory.mktemp("c_host") / "c_host"
-    p = subprocess.run([cc, "-O1", "-Wall", "-o", str(exe), str(SOURCE), "-ldl"],
-                       capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    return exe
-
-
-def extract(fmu: Path, dest: Path) -> dict:
-    with zipfile.ZipFile(fmu) as z:
-        z.extractall(dest)
-    md = read_model_description(str(fmu))
-    return {"dir": dest, "id": md.coSimulation.modelIdentifier, "guid": md.guid,
-            "vr": {v.name: v.valueReference for v in md.modelVariables}}
-
-
-def run_host(host: Path, fmu: dict, instances=1, steps=STEPS, extra=(), env=None):
-    """(exit status, stdout lines, stderr) of the C host in a bare environment."""
-    base = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
-    args = [str(host), str(fmu["dir"]), fmu["id"], fmu["guid"], str(instances), str(steps),
-            repr(H), *extra]
-    p = subprocess.run(["env", "-i", *(f"{k}={v}" for k, v in {**base, **(env or {})}.items()),
-                        *args], capture_output=True, text=True, timeout=600)
-    return p.returncode, p.stdout.splitlines(), p.stderr
 
 
 def values(lines) -> dict:
@@ -82,8 +48,8 @@ def test_c_host_runs_the_fmu_and_exits_cleanly(c_host, fmus, native, tmp_path, v
                                                instances):
     fmu = extract(fmus[variant], tmp_path / "fmu")
     step = f"--set={fmu['vr']['theta_1s']}:{math.radians(1.0)!r}@{STEP_AT}"
-    code, out, err = run_host(c_host, fmu, instances,
-                              extra=[step, *(f"{n}={fmu['vr'][n]}" for n in COMPARED)])
+    code, out, err = run_c_host(c_host, fmu, instances, STEPS, H,
+                                extra=[step, *(f"{n}={fmu['vr'][n]}" for n in COMPARED)])
     assert code == 0, "\n".join(out[-20:]) + err
     assert err == "", err                       # no abort text, nothing at exit
     assert not [line for line in out if line.startswith(("FAIL", "INSTANTIATE_NULL"))], out
@@ -100,7 +66,7 @@ def test_missing_requirement_is_one_log_line_and_a_null_instance(c_host, fmus, t
     bare = tmp_path / "bare"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(bare)], check=True)
     fmu = extract(fmus["main"], tmp_path / "fmu")
-    code, out, err = run_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(bare / "bin" /
+    code, out, err = run_c_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(bare / "bin" /
                                                                           "python")})
     assert code == 0 and err == "", err
     assert "INSTANTIATE_NULL 0" in out
@@ -112,7 +78,7 @@ def test_missing_requirement_is_one_log_line_and_a_null_instance(c_host, fmus, t
 
 def test_python_that_is_not_there_is_reported(c_host, fmus, tmp_path):
     fmu = extract(fmus["main"], tmp_path / "fmu")
-    code, out, err = run_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(tmp_path / "nope")})
+    code, out, err = run_c_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(tmp_path / "nope")})
     assert code == 0 and err == ""
     assert "INSTANTIATE_NULL 0" in out
     assert any("HELI_FMU_PYTHON" in line and "No such file" in line for line in out), out
@@ -124,6 +90,6 @@ def test_wrong_python_version_is_reported(c_host, fmus, tmp_path):
     fake = tmp_path / "python"
     fake.write_text("#!/bin/sh\nprintf '3.2\\n/none\\n\\n'\n")
     fake.chmod(0o755)
-    code, out, err = run_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(fake)})
+    code, out, err = run_c_host(c_host, fmu, env={"HELI_FMU_PYTHON": str(fake)})
     assert code == 0 and err == ""
     assert any("is Python 3.2, the FMU needs Python 3.11" in line for line in out), out

@@ -158,6 +158,9 @@ typedef struct {
     fmi2CallbackFunctions host;      /* the host's callbacks */
     fmi2CallbackFunctions mine;      /* given to pythonfmu: our logger, env = this */
     char *name;
+    char module[256];                /* the slave module (resources/slavemodule.txt) */
+    char *guid, *location;           /* what fmi2Reset instantiates again with */
+    fmi2Boolean visible;
     int logging_on;
     enum phase phase;
     int time_known;                  /* the next communication point is known */
@@ -706,7 +709,61 @@ static int load_inner(char *why, size_t why_size)
     return ok;
 }
 
+/* ------------------------------------------------------------ slave state checks */
+/* pythonfmu turns any exception in a state call into fmi2Fatal and releases the
+ * instance. Before a state reaches it, the loader asks the slave module's
+ * heli_fmu_state_problem(obj) (obj: the serialized bytes, or the state object) whether
+ * the state is one this FMU wrote; a reason makes the call fmi2Error and the instance
+ * lives on. A module without the function, or any failure of the check itself, lets the
+ * call through unchanged. */
+typedef int (*py_gil_ensure)(void);
+typedef void (*py_gil_release)(int);
+typedef void *(*py_obj_str)(const char *);
+typedef void *(*py_obj_attr)(void *, const char *);
+typedef void *(*py_bytes)(const char *, long);
+typedef void *(*py_call1)(void *, ...);
+typedef const char *(*py_utf8)(void *);
+typedef void (*py_decref)(void *);
+typedef void (*py_void)(void);
+
+static int state_problem(Instance *in, const char *bytes, size_t n, void *object, char *msg,
+                         size_t size)
+{
+    py_gil_ensure ensure = (py_gil_ensure)dlsym(RTLD_DEFAULT, "PyGILState_Ensure");
+    py_gil_release release = (py_gil_release)dlsym(RTLD_DEFAULT, "PyGILState_Release");
+    py_obj_str import = (py_obj_str)dlsym(RTLD_DEFAULT, "PyImport_ImportModule");
+    py_obj_attr attr = (py_obj_attr)dlsym(RTLD_DEFAULT, "PyObject_GetAttrString");
+    py_bytes mkbytes = (py_bytes)dlsym(RTLD_DEFAULT, "PyBytes_FromStringAndSize");
+    py_call1 call = (py_call1)dlsym(RTLD_DEFAULT, "PyObject_CallFunctionObjArgs");
+    py_utf8 utf8 = (py_utf8)dlsym(RTLD_DEFAULT, "PyUnicode_AsUTF8");
+    py_decref decref = (py_decref)dlsym(RTLD_DEFAULT, "Py_DecRef");
+    py_void clear = (py_void)dlsym(RTLD_DEFAULT, "PyErr_Clear");
+    if (!ensure || !release || !import || !attr || !mkbytes || !call || !utf8 || !decref ||
+        !clear || in->module[0] == '\0')
+        return 0;
+    int found = 0;
+    int gil = ensure();
+    void *mod = import(in->module);
+    void *fn = mod ? attr(mod, "heli_fmu_state_problem") : NULL;
+    void *arg = fn == NULL ? NULL : (bytes != NULL ? mkbytes(bytes, (long)n) : object);
+    void *res = arg ? call(fn, arg, NULL) : NULL;
+    const char *text = res ? utf8(res) : NULL;       /* NULL for None: no problem */
+    if (text != NULL) {
+        snprintf(msg, size, "%s", text);
+        found = 1;
+    }
+    clear();
+    if (res) decref(res);
+    if (arg && bytes != NULL) decref(arg);
+    if (fn) decref(fn);
+    if (mod) decref(mod);
+    release(gil);
+    return found;
+}
+
 /* ------------------------------------------------------------- fmi2 functions */
+static void drain_log(Instance *in);
+
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
@@ -761,7 +818,15 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
         return NULL;
     }
     Instance *in = calloc(1, sizeof *in);
-    if (in == NULL || (in->name = strdup(name)) == NULL) {
+    char location[PATH_MAX + 8];
+    /* pythonfmu strips "file://" and decodes only %20: give it the decoded path */
+    snprintf(location, sizeof location, "file://%s", resources);
+    if (in == NULL || (in->name = strdup(name)) == NULL ||
+        (in->guid = strdup(fmuGUID)) == NULL || (in->location = strdup(location)) == NULL) {
+        if (in != NULL) {
+            free(in->name);
+            free(in->guid);
+        }
         free(in);
         emit(functions, name, fmi2Error, "logStatusError", "fmi2Instantiate: out of memory");
         return NULL;
@@ -772,19 +837,34 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
     in->mine.componentEnvironment = in;
     in->logging_on = loggingOn;
     in->phase = INSTANTIATED;
-    /* pythonfmu strips "file://" and decodes only %20: give it the decoded path */
-    char location[PATH_MAX + 8];
-    snprintf(location, sizeof location, "file://%s", resources);
+    {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/slavemodule.txt", resources);
+        first_line(path, in->module, sizeof in->module);
+    }
+    in->visible = visible;
     in->c = inner.Instantiate(name, fmuType, fmuGUID, location, &in->mine, visible,
                               loggingOn);
     if (in->c == NULL) {
         logf_(in, fmi2Error, "fmi2Instantiate: the Python slave could not be created (see "
               "the messages above)");
         free(in->name);
+        free(in->guid);
+        free(in->location);
         free(in);
         return NULL;
     }
+    drain_log(in);
     return in;
+}
+
+/* Messages the slave logs while it is constructed stay in pythonfmu's queue until the
+ * next call, and an instance freed before any call crashes the host in pythonfmu's
+ * destructor. An empty fmi2GetReal delivers them at once. */
+static void drain_log(Instance *in)
+{
+    fmi2Real none[1];
+    inner.GetReal(in->c, NULL, 0, none);
 }
 
 /* Refuse a call on a dead instance; 1 if refused. */
@@ -819,9 +899,11 @@ EXPORT void fmi2FreeInstance(fmi2Component c)
     /* After a Fatal pythonfmu has already released the instance's Python objects, and
      * its destructor would release them again (a crash later, at garbage collection):
      * the small C++ shell is left allocated instead. */
-    if (in->phase != DEAD)
+    if (in->phase != DEAD && in->c != NULL)
         inner.FreeInstance(in->c);
     free(in->name);
+    free(in->guid);
+    free(in->location);
     free(in);
 }
 
@@ -906,15 +988,24 @@ EXPORT fmi2Status fmi2Terminate(fmi2Component c)
     return s;
 }
 
+/* Reset is a new slave in the same instance: pythonfmu's own fmi2Reset re-creates the
+ * Python object in place, and an instance reset before initialisation then crashes the
+ * host at fmi2FreeInstance. */
 EXPORT fmi2Status fmi2Reset(fmi2Component c)
 {
     INSTANCE("fmi2Reset");
-    fmi2Status s = track(in, inner.Reset(in->c));
-    if (s <= fmi2Warning) {
-        in->phase = INSTANTIATED;
-        in->time_known = 0;
+    inner.FreeInstance(in->c);
+    in->c = inner.Instantiate(in->name, fmi2CoSimulation, in->guid, in->location, &in->mine,
+                              in->visible, in->logging_on);
+    in->time_known = 0;
+    if (in->c == NULL) {
+        in->phase = DEAD;
+        logf_(in, fmi2Fatal, "fmi2Reset: the Python slave could not be created again");
+        return fmi2Fatal;
     }
-    return s;
+    in->phase = INSTANTIATED;
+    drain_log(in);
+    return fmi2OK;
 }
 
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior)
@@ -992,6 +1083,11 @@ EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
         logf_(in, fmi2Error, "fmi2SetFMUstate: the state is NULL");
         return fmi2Error;
     }
+    char why[1024];
+    if (state_problem(in, NULL, 0, state, why, sizeof why)) {
+        logf_(in, fmi2Error, "fmi2SetFMUstate: %s; the instance is unchanged", why);
+        return fmi2Error;
+    }
     fmi2Status s = track(in, inner.SetFMUstate(in->c, state));
     if (s <= fmi2Warning) {
         in->time_known = 0;
@@ -1032,6 +1128,11 @@ EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[
     INSTANCE("fmi2DeSerializeFMUstate");
     if (bytes == NULL || state == NULL)
         return fmi2Error;
+    char why[1024];
+    if (state_problem(in, bytes, size, NULL, why, sizeof why)) {
+        logf_(in, fmi2Error, "fmi2DeSerializeFMUstate: %s", why);
+        return fmi2Error;
+    }
     return track(in, inner.DeSerializeFMUstate(in->c, bytes, size, state));
 }
 
