@@ -83,3 +83,45 @@ def test_fmu_carries_the_package_and_requirements(fmus):
 def test_docs_variable_table_is_generated_from_the_interface():
     text = (ROOT / "README.md").read_text()
     assert I.variable_table_markdown() in text
+
+
+def test_without_a_c_compiler_the_build_keeps_pythonfmus_binary(fmus, tmp_path, monkeypatch):
+    """No compiler: install() says so in one line and leaves the FMU as pythonfmu built
+    it; with one, the loader takes the binary's name and pythonfmu's moves beside it."""
+    import shutil
+    import sys
+
+    from heli_fmu.fmu import loader
+    with zipfile.ZipFile(fmus["main"]) as z:
+        names = set(z.namelist())
+        ours = z.read("binaries/linux64/Helicopter.so")
+        theirs = z.read("binaries/linux64/pythonfmu-export.so")
+    assert ours == loader.compiled() and "resources/heli_fmu_python.txt" in names
+    raw = tmp_path / "raw.fmu"              # an FMU as pythonfmu builds it
+    with zipfile.ZipFile(fmus["main"]) as zin, zipfile.ZipFile(raw, "w") as zout:
+        for info in zin.infolist():
+            if info.filename in ("binaries/linux64/pythonfmu-export.so",
+                                 "resources/heli_fmu_python.txt"):
+                continue
+            data = theirs if info.filename == "binaries/linux64/Helicopter.so" else \
+                zin.read(info)
+            zout.writestr(info, data)
+    before = raw.read_bytes()
+    monkeypatch.setattr(loader, "compiler", lambda: None)
+    loader.compiled.cache_clear()
+    lines = []
+    try:
+        assert loader.install(raw, "Helicopter", echo=lines.append) is False
+    finally:
+        loader.compiled.cache_clear()
+    assert raw.read_bytes() == before
+    assert len(lines) == 1 and "keeping pythonfmu's binary (no C compiler found" in lines[0]
+    monkeypatch.undo()
+    again = tmp_path / "again.fmu"
+    shutil.copyfile(raw, again)
+    assert loader.install(again, "Helicopter", modules=("numpy",), install_specs=("numpy",))
+    with zipfile.ZipFile(again) as z:
+        assert z.read("binaries/linux64/Helicopter.so") == ours
+        assert z.read("binaries/linux64/pythonfmu-export.so") == theirs
+        info = z.read("resources/heli_fmu_python.txt").decode()
+    assert f"executable={sys.executable}\n" in info and "modules=numpy\n" in info
