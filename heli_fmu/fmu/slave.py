@@ -129,15 +129,21 @@ def _reals(x, n: int) -> bool:
     return isinstance(x, list) and len(x) == n and all(_is_real(v) for v in x)
 
 
-def _value_problem(name: str, value) -> str | None:
-    t = _TYPES[name]
-    if t is bool:
-        ok = isinstance(value, bool)
-    elif t is int:
-        ok = isinstance(value, int) and not isinstance(value, bool)
-    else:
-        ok = _is_real(value)
-    return None if ok else f"{name} = {value!r:.60} is not a finite {t.__name__}"
+def _values_problem(values, names, what: str) -> str | None:
+    """Why ``values`` is not a dict of exactly ``names`` with values of their FMU types."""
+    if not isinstance(values, dict) or set(values) != set(names):
+        return f"{what} do not match this FMU's variables"
+    for name, value in values.items():
+        t = _TYPES[name]
+        if t is bool:
+            ok = isinstance(value, bool)
+        elif t is int:
+            ok = isinstance(value, int) and not isinstance(value, bool)
+        else:
+            ok = _is_real(value)
+        if not ok:
+            return f"{name} = {value!r:.60} is not a finite {t.__name__}"
+    return None
 
 
 def state_problem(state) -> str | None:
@@ -146,24 +152,16 @@ def state_problem(state) -> str | None:
     if not isinstance(state, dict) or set(state) != _STATE_KEYS:
         keys = sorted(state) if isinstance(state, dict) else type(state).__name__
         return f"not a Helicopter FMU state (keys {keys!r:.120})"
-    values = state["values"]
-    if not isinstance(values, dict) or set(values) != set(_TYPES):
-        return "its variable values do not match this FMU's variables"
-    for name, value in values.items():
-        bad = _value_problem(name, value)
-        if bad:
-            return bad
+    bad = _values_problem(state["values"], _TYPES, "its variable values")
+    if bad:
+        return bad
     started = state["sim"] is not None
     if started != (state["built_from"] is not None) or started != (state["trim"] is not None):
         return "its simulator, trim and parameters are not all present or all absent"
     if started:
-        built = state["built_from"]
-        if not isinstance(built, dict) or set(built) != set(_PARAMETERS):
-            return "the parameters it was built from do not match this FMU's parameters"
-        for name, value in built.items():
-            bad = _value_problem(name, value)
-            if bad:
-                return f"built from {bad}"
+        bad = _values_problem(state["built_from"], _PARAMETERS, "its parameters")
+        if bad:
+            return f"built from: {bad}"
         if not _reals(state["sim"], C.N_STATES + 5):
             return f"its simulator state is not {C.N_STATES + 5} finite numbers"
         trim = state["trim"]

@@ -1043,7 +1043,7 @@ EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
     return track(in, inner.CancelStep(in->c));
 }
 
-#define GETSET(fname, type, field, ctype)                                                   \
+#define GETSET(fname, field, ctype)                                                   \
     EXPORT fmi2Status fname(fmi2Component c, const fmi2ValueReference vr[], size_t n,       \
                             ctype values[])                                                 \
     {                                                                                       \
@@ -1055,14 +1055,14 @@ EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
         return track(in, inner.field(in->c, vr, n, values));                                \
     }
 
-GETSET(fmi2GetReal, getr_t, GetReal, fmi2Real)
-GETSET(fmi2GetInteger, geti_t, GetInteger, fmi2Integer)
-GETSET(fmi2GetBoolean, getb_t, GetBoolean, fmi2Boolean)
-GETSET(fmi2GetString, gets_t, GetString, fmi2String)
-GETSET(fmi2SetReal, setr_t, SetReal, const fmi2Real)
-GETSET(fmi2SetInteger, seti_t, SetInteger, const fmi2Integer)
-GETSET(fmi2SetBoolean, setb_t, SetBoolean, const fmi2Boolean)
-GETSET(fmi2SetString, sets_t, SetString, const fmi2String)
+GETSET(fmi2GetReal, GetReal, fmi2Real)
+GETSET(fmi2GetInteger, GetInteger, fmi2Integer)
+GETSET(fmi2GetBoolean, GetBoolean, fmi2Boolean)
+GETSET(fmi2GetString, GetString, fmi2String)
+GETSET(fmi2SetReal, SetReal, const fmi2Real)
+GETSET(fmi2SetInteger, SetInteger, const fmi2Integer)
+GETSET(fmi2SetBoolean, SetBoolean, const fmi2Boolean)
+GETSET(fmi2SetString, SetString, const fmi2String)
 
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
@@ -1136,38 +1136,18 @@ EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[
     return track(in, inner.DeSerializeFMUstate(in->c, bytes, size, state));
 }
 
-EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind k, fmi2Status *v)
-{
-    INSTANCE("fmi2GetStatus");
-    return track(in, inner.GetStatus(in->c, k, v));
-}
+#define STATUS_FN(fname, field, ctype)                                                      \
+    EXPORT fmi2Status fname(fmi2Component c, const fmi2StatusKind k, ctype *v)             \
+    {                                                                                       \
+        INSTANCE(#fname);                                                                   \
+        return track(in, inner.field(in->c, k, v));                                         \
+    }
 
-EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind k, fmi2Real *v)
-{
-    INSTANCE("fmi2GetRealStatus");
-    return track(in, inner.GetRealStatus(in->c, k, v));
-}
-
-EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind k,
-                                       fmi2Integer *v)
-{
-    INSTANCE("fmi2GetIntegerStatus");
-    return track(in, inner.GetIntegerStatus(in->c, k, v));
-}
-
-EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind k,
-                                       fmi2Boolean *v)
-{
-    INSTANCE("fmi2GetBooleanStatus");
-    return track(in, inner.GetBooleanStatus(in->c, k, v));
-}
-
-EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind k,
-                                      fmi2String *v)
-{
-    INSTANCE("fmi2GetStringStatus");
-    return track(in, inner.GetStringStatus(in->c, k, v));
-}
+STATUS_FN(fmi2GetStatus, GetStatus, fmi2Status)
+STATUS_FN(fmi2GetRealStatus, GetRealStatus, fmi2Real)
+STATUS_FN(fmi2GetIntegerStatus, GetIntegerStatus, fmi2Integer)
+STATUS_FN(fmi2GetBooleanStatus, GetBooleanStatus, fmi2Boolean)
+STATUS_FN(fmi2GetStringStatus, GetStringStatus, fmi2String)
 
 /* Model-exchange and derivative functions pythonfmu does not implement. */
 EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[],
