@@ -1,42 +1,157 @@
-"""Files written whole or not at all: write to a temporary file beside the target, then
-rename it over the target. Every file the package writes goes through here."""
+"""Files written whole or not at all, and the one writer of every ``--output``.
+
+``atomic_path`` writes to a temporary file beside the target, then renames it over the
+target. ``open_output`` is what the commands write their CSV through (simulate, fmu-run,
+ssp-run): a regular file (or a new one) is written atomically, a symlink is followed and
+its target replaced, an existing device or FIFO is written in place as a stream, and
+``-`` is standard output. It is opened before the work starts, so an unwritable path is
+reported before a long run, and rows are streamed to it.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import csv
 import os
+import stat
+import sys
 import tempfile
 import zipfile
 from pathlib import Path
+
+STDOUT = "-"
+#: bytes of the target's name kept in a temporary name (NAME_MAX is 255 bytes on Linux:
+#: "." + this + "." + 8 random characters + ".tmp" stays well below it)
+TEMP_NAME_BYTES = 100
+
+
+class OutputError(Exception):
+    """An output path that cannot be written; the message names it and why."""
+
+
+def _temp_prefix(name: str) -> str:
+    """'.' + at most TEMP_NAME_BYTES bytes of the name + '.' (bytes kept as they are)."""
+    return "." + os.fsdecode(os.fsencode(name)[:TEMP_NAME_BYTES]) + "."
+
+
+def _default_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
 
 
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path beside ``path``; on success it replaces ``path`` (with the
-    usual permissions from the umask), on any error it is removed."""
+    usual permissions from the umask), on any error or signal it is removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(path.name), suffix=".tmp",
+                               dir=path.parent)
     os.close(fd)
     try:
         yield Path(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, _default_mode())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
 
 
-def write_csv(path, columns, rows) -> None:
-    """CSV with a header row and floats written exactly (repr)."""
-    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(columns)
+def is_stdout(path) -> bool:
+    return str(path) == STDOUT
+
+
+def check_output_path(path) -> Path | None:
+    """The file that writing ``path`` changes (symlinks followed), or None for stdout.
+    OutputError when it cannot be written: empty, a directory, a missing directory, no
+    permission."""
+    text = os.fspath(path) if path is not None else ""
+    if text == "":
+        raise OutputError("--output is empty: give a file name, or - for standard output")
+    if text == STDOUT:
+        return None
+    target = Path(os.path.realpath(text))      # follows every symlink (even a dangling one)
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise OutputError(f"cannot write {text}: {exc.strerror}") from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise OutputError(f"cannot write {text}: it is a directory")
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        if not os.access(target, os.W_OK):
+            raise OutputError(f"cannot write {text}: permission denied")
+        return target
+    parent = target.parent
+    if not parent.is_dir():
+        raise OutputError(f"cannot write {text}: no such directory {parent}")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write {text}: permission denied in {parent}")
+    return target
+
+
+@contextlib.contextmanager
+def open_output(path):
+    """A text file to write ``path`` through (see the module doc). The file appears only
+    when the block ends without an error; on an error (or a signal that raises) the
+    temporary file is removed. A stream (device, FIFO, stdout) is written in place."""
+    target = check_output_path(path)
+    if target is None:
+        try:
+            yield sys.stdout
+        finally:
+            sys.stdout.flush()
+        return
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        try:
+            f = open(target, "w", newline="")
+        except OSError as exc:
+            raise OutputError(f"cannot write {path}: {exc.strerror}") from None
+        with f:
+            yield f
+        return
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp",
+                                   dir=target.parent)
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            yield f
+        os.chmod(tmp, stat.S_IMODE(st.st_mode) if st is not None else _default_mode())
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+class CSVWriter:
+    """Rows written as they come: a header row and floats written exactly (repr)."""
+
+    def __init__(self, f, columns):
+        self._w = csv.writer(f)
+        self._w.writerow(columns)
+        self.rows = 0
+
+    def write(self, row) -> None:
+        self._w.writerow([repr(float(v)) for v in row])
+        self.rows += 1
+
+    def write_all(self, rows) -> None:
         for row in rows:
-            w.writerow([repr(float(v)) for v in row])
+            self.write(row)
+
+
+def write_csv(path, columns, rows) -> None:
+    """A whole CSV through open_output: header row, floats written exactly (repr)."""
+    with open_output(path) as f:
+        CSVWriter(f, columns).write_all(rows)
 
 
 def rewrite_zip(path, replace: dict) -> None:

@@ -23,6 +23,44 @@ class ConfigError(ValueError):
     """A helicopter file or parameter set is malformed; the message names the key."""
 
 
+#: a helicopter file larger than this is refused (the paper's is 4 kB)
+MAX_FILE_BYTES = 1 << 20
+
+#: Physical plausibility, SI (dotted name -> (low, high), inclusive), checked on top of the
+#: hard limits of each field (which the FMU declares as min/max). Wide enough for any
+#: helicopter from a small drone to the largest heavy-lift one; values outside them are
+#: typing or unit errors (the model ends in NaN or simulates nonsense with them).
+PLAUSIBLE: dict[str, tuple[float, float]] = {
+    "atmosphere.density": (0.01, 2.0),           # 30 km altitude .. cold sea level
+    "atmosphere.gravity": (1.0, 30.0),
+    "body.mass": (1.0, 2.0e5),
+    "body.Ixx": (0.01, 1.0e8), "body.Iyy": (0.01, 1.0e8), "body.Izz": (0.01, 1.0e8),
+    # body.Ixz: bounded by the inertia relation |Ixz| < sqrt(Ixx Izz) (validate)
+    "main_rotor.radius": (0.1, 30.0),
+    "main_rotor.angular_speed": (1.0, 1000.0),   # rad/s
+    "main_rotor.lift_slope": (0.5, 10.0),        # 2 pi = 6.28 for a thin aerofoil
+    "main_rotor.chord": (0.005, 5.0),
+    "main_rotor.twist": (-math.radians(45.0), math.radians(45.0)),
+    "main_rotor.flap_frequency": (1.0, 3.0),     # per rev: articulated 1.0 .. very stiff
+    "main_rotor.hub_x": (-30.0, 30.0), "main_rotor.hub_y": (-30.0, 30.0),
+    "main_rotor.hub_z": (-30.0, 30.0),
+    "main_rotor.blade_mass": (0.01, 5000.0),
+    "main_rotor.profile_drag": (0.0, 0.1),
+    "main_rotor.shaft_tilt": (-math.radians(30.0), math.radians(30.0)),
+    "tail_rotor.radius": (0.02, 10.0),
+    "tail_rotor.angular_speed": (1.0, 2000.0),
+    "tail_rotor.lift_slope": (0.5, 10.0),
+    "tail_rotor.chord": (0.002, 2.0),
+    "tail_rotor.twist": (-math.radians(45.0), math.radians(45.0)),
+    "tail_rotor.hub_x": (-50.0, 50.0), "tail_rotor.hub_y": (-50.0, 50.0),
+    "tail_rotor.hub_z": (-50.0, 50.0),
+    "fuselage.flat_plate_area": (0.0, 100.0),
+    **{f"{s}.{k}": r for s in ("horizontal_stabiliser", "vertical_stabiliser")
+       for k, r in (("area", (0.0, 50.0)), ("lift_slope", (0.0, 10.0)),
+                    ("x", (-50.0, 50.0)), ("y", (-50.0, 50.0)), ("z", (-50.0, 50.0)))},
+}
+
+
 def _p(unit: str, description: str, *, minimum: float | None = None,
        maximum: float | None = None, exclusive_min: bool = True, angle: bool = False):
     return field(metadata={"unit": unit, "description": description, "min": minimum,
@@ -191,9 +229,21 @@ PARAMETER_INFO: dict[str, dict[str, Any]] = {
 }
 
 
-def validate(heli: Helicopter) -> None:
-    """Raise ConfigError naming the first parameter that is out of range."""
-    for key, value in heli.parameters().items():
+def validate(heli: Helicopter, source: str | None = None) -> None:
+    """Raise ConfigError naming the first parameter that is out of range (prefixed with
+    ``source``, the file, when given): the hard limits of each field, then the physical
+    plausibility ranges (PLAUSIBLE), then the relations between parameters."""
+    try:
+        _validate(heli)
+    except ConfigError as exc:
+        if source is None:
+            raise
+        raise ConfigError(f"{source}: {exc}") from None
+
+
+def _validate(heli: Helicopter) -> None:
+    params = heli.parameters()
+    for key, value in params.items():
         info = PARAMETER_INFO[key]
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{key} must be a number, got {value!r}")
@@ -207,6 +257,21 @@ def validate(heli: Helicopter) -> None:
                 raise ConfigError(f"{key} must be {rel} {lo}, got {value!r}")
         if hi is not None and value > hi:
             raise ConfigError(f"{key} must be <= {hi}, got {value!r}")
+    for key, (lo, hi) in PLAUSIBLE.items():
+        value = params[key]
+        if not lo <= value <= hi:
+            unit = PARAMETER_INFO[key]["unit"]
+            raise ConfigError(f"{key} = {value!r} is outside the plausible range "
+                              f"[{lo:g}, {hi:g}]{'' if unit == '1' else ' ' + unit}")
+    b = heli.body
+    if abs(b.Ixz) >= math.sqrt(b.Ixx * b.Izz):
+        raise ConfigError(f"body.Ixz = {b.Ixz!r} is an impossible inertia: |Ixz| must be "
+                          f"below sqrt(Ixx Izz) = {math.sqrt(b.Ixx * b.Izz):.6g} kg.m2")
+    for k1, k2, k3 in (("Ixx", "Iyy", "Izz"), ("Iyy", "Izz", "Ixx"), ("Izz", "Ixx", "Iyy")):
+        i1, i2, i3 = getattr(b, k1), getattr(b, k2), getattr(b, k3)
+        if i1 + i2 < i3:
+            raise ConfigError(f"body.{k3} = {i3!r} is an impossible inertia: it must not "
+                              f"exceed body.{k1} + body.{k2} = {i1 + i2:.6g} kg.m2")
     mr = heli.main_rotor
     if mr.blades != 4:
         raise ConfigError(f"main_rotor.blades must be 4 (multi-blade coordinates and the "
@@ -269,7 +334,7 @@ def helicopter_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> Hel
             raise ConfigError(f"{source}: missing key(s) in [{section}]: {', '.join(missing)}")
         kwargs[section] = cls(**values)
     heli = Helicopter(name=str(data.get("name", source)), **kwargs)
-    validate(heli)
+    validate(heli, source)
     return heli
 
 
@@ -280,9 +345,18 @@ def load_helicopter(path: str | Path | None = None) -> Helicopter:
         source = "paper_helicopter.toml"
     else:
         try:
-            text = Path(path).read_text()
+            with open(path, "rb") as f:
+                raw = f.read(MAX_FILE_BYTES + 1)      # a cap: /dev/zero is a "file" too
         except OSError as exc:
             raise ConfigError(f"cannot read helicopter file {path}: {exc.strerror}") from None
+        if len(raw) > MAX_FILE_BYTES:
+            raise ConfigError(f"helicopter file {path} is larger than the limit of "
+                              f"{MAX_FILE_BYTES} bytes")
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ConfigError(f"helicopter file {path} is not UTF-8 text (byte "
+                              f"0x{raw[exc.start]:02x} at offset {exc.start})") from None
         source = str(path)
     try:
         data = tomllib.loads(text)

@@ -19,6 +19,17 @@ from .trim import INNER_TOLERANCE, MAX_INNER_REVS, STEPS_PER_REV, OperatingPoint
 BASELINE_STATE = np.array([1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1, 0.1])   # m/s, rad/s, rad
 BASELINE_CONTROL = np.array([0.1, 0.1, 0.1, 0.1])                       # rad
 
+#: Smallest perturbation scale: the smallest perturbation is then 0.1 x 1e-6 = 1e-7 rad,
+#: 1e4 times the inner loop's convergence (INNER_TOLERANCE, 1e-11), so the forward
+#: difference keeps about four digits. Below it the trim's noise floor dominates (at
+#: 1e-300 the perturbed state equals the trim and A = B = 0). The paper's Table 3 goes
+#: down to 1e-4.
+MIN_PERTURBATION_SCALE = 1e4 * INNER_TOLERANCE / float(min(BASELINE_STATE.min(),
+                                                          BASELINE_CONTROL.min()))
+#: Largest: 10 m/s, 1 rad/s, 1 rad (57 deg) perturbations, far outside the linear range
+#: already; the paper's largest is 1.
+MAX_PERTURBATION_SCALE = 10.0
+
 
 @dataclass
 class LinearModel:
@@ -91,8 +102,11 @@ def body_derivatives(params, x, controls) -> np.ndarray:
 
 def linearize(params, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
     """Forward-difference A (8x8) and B (8x4) about op."""
-    if not np.isfinite(perturbation_scale) or perturbation_scale <= 0:
-        raise ValueError(f"perturbation scale must be positive, got {perturbation_scale!r}")
+    if not (np.isfinite(perturbation_scale)
+            and MIN_PERTURBATION_SCALE <= perturbation_scale <= MAX_PERTURBATION_SCALE):
+        raise ValueError(f"perturbation scale must be between {MIN_PERTURBATION_SCALE:g} "
+                         f"(below it the trim's convergence noise dominates) and "
+                         f"{MAX_PERTURBATION_SCALE:g}, got {perturbation_scale!r}")
     f0 = body_derivatives(params, op.x0, op.controls)
     A = np.empty((C.N_BODY, C.N_BODY))
     B = np.empty((C.N_BODY, len(C.CONTROLS)))
@@ -106,4 +120,11 @@ def linearize(params, op: OperatingPoint, perturbation_scale: float = 0.1) -> Li
         u = op.controls.copy()
         u[j] += d
         B[:, j] = (body_derivatives(params, op.x0, u) - f0) / d
+    bad = [f"{m}[{C.BODY_STATES[i]}, {names[j]}]" for m, M, names in
+           (("A", A, C.BODY_STATES), ("B", B, C.CONTROLS))
+           for i, j in zip(*np.nonzero(~np.isfinite(M)))]
+    if bad:
+        raise TrimError(f"linearisation with perturbation scale {perturbation_scale:g} gave "
+                        f"non-finite derivatives ({', '.join(bad[:3])}"
+                        f"{', ...' if len(bad) > 3 else ''})")
     return LinearModel(A, B, perturbation_scale=perturbation_scale)

@@ -118,6 +118,10 @@ class Simulator:
         self._out_valid = False
 
 
+#: the CSV columns of a run (heli-fmu simulate, fmu-run, ssp-run)
+COLUMNS = ("time", *C.OUTPUT_NAMES, *C.CONTROLS)
+
+
 @dataclass
 class SimulationResult:
     time: np.ndarray
@@ -141,35 +145,76 @@ class SimulationResult:
         write_csv(path, self.columns, np.column_stack([self.time, self.outputs, self.controls]))
 
 
-def simulate(params, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,
-             integrator: str = "rk4", inputs=(), output_interval: float | None = None,
-             ) -> SimulationResult:
-    """Time response from trim with inputs added to the trim controls.
+#: a run longer than this is refused (s): an hour of flight, far beyond any case here
+MAX_DURATION = 3600.0
+#: at most this many output rows (about 0.5 GB of CSV); rows are streamed, not held
+MAX_OUTPUT_ROWS = 1_000_000
+
+
+def output_row_count(duration: float, dt_out: float) -> int:
+    """Rows of a run: t = 0, every dt_out, and the end if it is not on the grid."""
+    n_out = int(math.floor(duration / dt_out + 1e-9))
+    return n_out + 1 + (1 if duration - n_out * dt_out > 1e-9 * dt_out else 0)
+
+
+def check_run_size(duration: float, dt_out: float, what: str = "output interval") -> None:
+    """ValueError, naming the limits, for a run that is too long or has too many rows.
 
     Args:
-        duration: simulated time (s), > 0.
-        inputs: Step / Doublet / Multistep3211 objects.
-        output_interval: spacing of the output points (s); None: every integration step.
-            Inputs change exactly at their times; between changes they are held.
-    """
+        duration: simulated time (s).
+        dt_out: spacing of the rows (s).
+        what: the name of dt_out in the message."""
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be positive, got {duration!r}")
-    sim = Simulator(params, op, azimuth_step_deg, integrator)
-    dt_out = sim.h if output_interval is None else float(output_interval)
+    if duration > MAX_DURATION:
+        raise ValueError(f"duration {duration:g} s is longer than the limit of "
+                         f"{MAX_DURATION:g} s")
     if not (math.isfinite(dt_out) and dt_out > 0):
-        raise ValueError(f"output interval must be positive, got {output_interval!r}")
+        raise ValueError(f"{what} must be positive, got {dt_out!r}")
+    if dt_out > duration:
+        raise ValueError(f"{what} {dt_out:g} s is longer than the duration {duration:g} s "
+                         f"(the output would be the first and last rows only)")
+    if duration / dt_out > MAX_OUTPUT_ROWS:
+        raise ValueError(f"{duration:g} s every {dt_out:g} s is {duration / dt_out:.3g} rows, "
+                         f"more than the limit of {MAX_OUTPUT_ROWS} rows: give a larger "
+                         f"{what} or a shorter duration")
+
+
+def iter_simulation(params, op: OperatingPoint, duration: float,
+                    azimuth_step_deg: float = 0.5, integrator: str = "rk4", inputs=(),
+                    output_interval: float | None = None):
+    """The rows of ``simulate`` as they are computed: (time, outputs, controls), with
+    outputs and controls fresh arrays. The run's size is checked first
+    (check_run_size); nothing is held in memory but the current state."""
+    sim = Simulator(params, op, azimuth_step_deg, integrator)
+    if output_interval is None:         # every integration step (and the end)
+        dt_out = min(sim.h, duration) if isinstance(duration, (int, float)) else sim.h
+    else:
+        dt_out = float(output_interval)
+    check_run_size(duration, dt_out)
     n_out = int(math.floor(duration / dt_out + 1e-9))
-    grid = [k * dt_out for k in range(n_out + 1)]
-    if duration - grid[-1] > 1e-9 * dt_out:
-        grid.append(duration)
-    changes = sorted({t for inp in inputs for t in inp.change_times() if 0 < t < duration})
-    # (time, is an output point), with changes within 1e-9 s of an output point merged
-    points = [(t, True) for t in grid]
-    for t in changes:
+    n_grid = output_row_count(duration, dt_out)
+
+    def grid(k: int) -> float:
+        return k * dt_out if k <= n_out else duration
+
+    # input changes that are not within 1e-9 s of an output point (those are merged)
+    pending = []
+    for t in sorted({t for inp in inputs for t in inp.change_times() if 0 < t < duration}):
         k = int(round(t / dt_out))
-        if not (k < len(grid) and abs(grid[k] - t) <= 1e-9):
-            points.append((t, False))
-    points.sort()
+        if not (k < n_grid and abs(grid(k) - t) <= 1e-9):
+            pending.append(t)
+
+    def points():
+        i = 0
+        for k in range(n_grid):
+            g = grid(k)
+            while i < len(pending) and pending[i] < g:
+                yield pending[i], False
+                i += 1
+            yield g, True
+        for t in pending[i:]:
+            yield t, False
 
     def controls_at(t):
         c = sim.trim_controls.copy()
@@ -177,15 +222,34 @@ def simulate(params, op: OperatingPoint, duration: float, azimuth_step_deg: floa
             c[C.CONTROLS.index(inp.control)] += inp.value(t)
         return c
 
-    times, outs, ctrls = [], [], []
     sim.set_controls(controls_at(0.0))
-    for i, (t, is_output) in enumerate(points):
-        if i > 0:
-            sim.advance(t - points[i - 1][0])
+    previous = None
+    for t, is_output in points():
+        if previous is not None:
+            sim.advance(t - previous)
             sim.time = t
+        previous = t
         sim.set_controls(controls_at(t))
         if is_output:
-            times.append(t)
-            outs.append(sim.outputs())
-            ctrls.append(sim.controls.copy())
+            yield t, sim.outputs(), sim.controls.copy()
+
+
+def simulate(params, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,
+             integrator: str = "rk4", inputs=(), output_interval: float | None = None,
+             ) -> SimulationResult:
+    """Time response from trim with inputs added to the trim controls.
+
+    Args:
+        duration: simulated time (s), > 0, at most MAX_DURATION.
+        inputs: Step / Doublet / Multistep3211 objects.
+        output_interval: spacing of the output points (s); None: every integration step.
+            Inputs change exactly at their times; between changes they are held. At most
+            MAX_OUTPUT_ROWS rows, and not longer than the duration.
+    """
+    times, outs, ctrls = [], [], []
+    for t, y, c in iter_simulation(params, op, duration, azimuth_step_deg, integrator,
+                                   inputs, output_interval):
+        times.append(t)
+        outs.append(y)
+        ctrls.append(c)
     return SimulationResult(np.array(times), np.array(outs), np.array(ctrls))

@@ -267,11 +267,13 @@ def write_cross_check(directory: str | Path, fmu: str | Path, case: Case,
 # -------------------------------------------------------------------- CLI
 def _case_from_args(args) -> Case:
     from ..cli import CLIError
-    from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, parse_step
+    from ..simulate import (MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, check_run_size,
+                            parse_step)
     from ..trim import FlightCondition
     try:
         steps = tuple(parse_step(s) for s in args.step)
         FlightCondition(mu=args.mu, turn_rate=math.radians(args.turn_rate))
+        check_run_size(args.duration, args.comm_step, "--comm-step")
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     if not MIN_AZIMUTH_STEP_DEG <= args.azimuth_step <= MAX_AZIMUTH_STEP_DEG:
@@ -282,10 +284,34 @@ def _case_from_args(args) -> Case:
 
 
 def _check_fmu(path: str) -> Path:
+    """The path of a file that is an FMU (a zip with a model description that fmpy reads)
+    and is the helicopter (has its inputs, outputs and calculated parameters)."""
+    import zipfile
     from ..cli import CLIError
     p = Path(path)
     if not p.is_file():
         raise CLIError(f"no such FMU: {path} (build it with: python build_fmu.py)")
+    if not zipfile.is_zipfile(p):
+        raise CLIError(f"{path} is not an FMU (not a zip file)")
+    try:
+        with zipfile.ZipFile(p) as z:
+            has_md = "modelDescription.xml" in z.namelist()
+    except (zipfile.BadZipFile, OSError) as exc:
+        raise CLIError(f"{path} is not an FMU ({exc})") from None
+    if not has_md:
+        raise CLIError(f"{path} is not an FMU (no modelDescription.xml in the archive)")
+    from fmpy import read_model_description
+    try:
+        md = read_model_description(str(p))
+    except Exception as exc:      # noqa: BLE001 - fmpy raises several types
+        raise CLIError(f"{path}: the model description cannot be read: "
+                       f"{' '.join(str(exc).split())}") from None
+    names = {v.name for v in md.modelVariables}
+    missing = [n for n in (*I.INPUTS, *I.OUTPUTS, *I.CALCULATED_PARAMETERS) if n not in names]
+    if missing or md.coSimulation is None:
+        what = f"lacks {', '.join(missing[:4])}{', ...' if len(missing) > 4 else ''}" \
+            if missing else "has no co-simulation interface"
+        raise CLIError(f"{path} is not the Helicopter FMU (model {md.modelName!r} {what})")
     return p
 
 
@@ -297,10 +323,14 @@ def cmd_fmu_run(args) -> int:
         raise CLIError("--cross-check needs the FMU's default parameters (an importer sets "
                        "none): --inflow dynamic --mu 0 --turn-rate 0 --azimuth-step 0.5 "
                        "--integrator rk4")
-    result = run_fmu(fmu, case)
-    run = as_simulation_result(case, result)
-    run.to_csv(args.output)
-    print(f"wrote {args.output}: {len(run.time)} rows, {len(run.columns)} columns")
+    from ..atomic import CSVWriter, open_output
+    from ..cli import _say
+    with open_output(args.output) as f:        # an unwritable path fails before the run
+        result = run_fmu(fmu, case)
+        run = as_simulation_result(case, result)
+        writer = CSVWriter(f, run.columns)
+        writer.write_all(np.column_stack([run.time, run.outputs, run.controls]))
+    _say(args, f"wrote {args.output}: {writer.rows} rows, {len(run.columns)} columns")
     if args.cross_check:
         write_cross_check(args.cross_check, fmu, case, result)
         print(f"wrote cross-check folder {args.cross_check}/")
@@ -331,7 +361,8 @@ def _value_errors_as_cli_errors(func):
 
 def add_commands(sub) -> None:
     """Add ``fmu-run`` and ``validate-fmu`` to heli-fmu's sub-parsers."""
-    from ..cli import _finite, _inflow, _nonneg, _positive
+    from ..cli import _finite, _in_range, _inflow, _nonneg, _output, _positive
+    from ..simulate import MAX_DURATION, MAX_OUTPUT_ROWS
 
     p = sub.add_parser("fmu-run", help="run the FMU (fmpy) for trim-held step inputs, to CSV")
     p.add_argument("fmu", help="the FMU, e.g. dist/Helicopter.fmu")
@@ -346,10 +377,16 @@ def add_commands(sub) -> None:
     p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
                    help="step input added to the trim control, e.g. theta_0=1.0@0.5 "
                         "(repeatable)")
-    p.add_argument("--duration", type=_positive, default=5.0, help="seconds")
-    p.add_argument("--comm-step", type=_positive, default=0.01, metavar="S",
-                   help="communication step size, seconds (default 0.01)")
-    p.add_argument("--output", required=True, help="CSV file (columns as heli-fmu simulate)")
+    p.add_argument("--duration", type=_in_range(0.0, MAX_DURATION, "s"), default=5.0,
+                   help=f"seconds (at most {MAX_DURATION:g})")
+    p.add_argument("--comm-step", default=0.01, metavar="S",
+                   type=_in_range(I.MIN_COMMUNICATION_STEP, I.MAX_COMMUNICATION_STEP, "s",
+                                  include_lo=True),
+                   help=f"communication step size, seconds (default 0.01; "
+                        f"{I.MIN_COMMUNICATION_STEP:g} to {I.MAX_COMMUNICATION_STEP:g}, "
+                        f"not longer than the duration, at most {MAX_OUTPUT_ROWS} rows)")
+    p.add_argument("--output", required=True, type=_output,
+                   help="CSV file (columns as heli-fmu simulate; - for standard output)")
     p.add_argument("--cross-check", metavar="DIR",
                    help="also write an FMI cross-check folder (default parameters only)")
     p.set_defaults(func=_value_errors_as_cli_errors(cmd_fmu_run))

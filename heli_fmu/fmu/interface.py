@@ -58,6 +58,11 @@ DISPLAY = {"rad": "deg", "rad/s": "deg/s"}
 DEFAULT_STEP_SIZE = 0.01          # s, DefaultExperiment stepSize
 DEFAULT_STOP_TIME = 10.0          # s
 MAX_CONTROL = math.radians(60.0)  # rad, the range declared for the control inputs
+#: Communication steps the FMU takes (s), and the CLI (fmu-run) accepts: a longer doStep
+#: is refused (it would integrate for minutes without a chance to stop), a shorter one is
+#: far below the integration step (0.5 deg of azimuth is 2.7e-4 s) and only costs time.
+MAX_COMMUNICATION_STEP = 10.0
+MIN_COMMUNICATION_STEP = 1e-6
 
 
 @dataclass(frozen=True)
