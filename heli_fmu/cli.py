@@ -176,8 +176,8 @@ def cmd_simulate(args) -> int:
         h = time_step(model.params, args.azimuth_step)
         interval = args.output_interval
         check_run_size(args.duration, min(h, args.duration) if interval is None else interval,
-                       "integration step (the default output interval)" if interval is None
-                       else "--output-interval")
+                       "--output-interval (default: the integration step)"
+                       if interval is None else "--output-interval")
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     with open_output(args.output) as f:

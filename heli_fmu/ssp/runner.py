@@ -3,17 +3,22 @@
     heli-fmu ssp-run dist/fig04_hover_collective.ssp --output out.csv [--step-size 0.01]
                      [--duration S]
 
-1. Pre-flight check of the archive (``inspect``): the SSD exists and parses, every
-   component's FMU and parameter file exist, every parameter name is a parameter (or
-   input) of that FMU with the right type, every connection joins existing variables, no
-   variable libcosim would ignore (FMI Enumeration) is set. A problem raises ``SSPError``
-   with one clear line: libcosim itself only logs a warning for an unknown parameter name
-   and ignores it.
+1. Pre-flight check of the archive (``inspect``): the SSD exists and parses (numbers in
+   the default experiment included), only the files it references are extracted (each
+   relative and inside the archive, size-capped), every component's FMU and parameter
+   file exist, every parameter has a name and a finite value, is a parameter (or input)
+   of that FMU with the right type, within the FMU's declared min and max, and the
+   Helicopter's parameters pass its own checks (heli_fmu.config, the flight condition);
+   every connection names both ends, which exist; no variable libcosim would ignore (FMI
+   Enumeration) is set. A problem raises ``SSPError`` with one clear line: libcosim itself
+   only logs a warning for an unknown parameter name and ignores it, and aborts the
+   process when an FMU refuses a value at initialisation.
 2. Pass 1 (the trim): the system is loaded and initialised once (one step); the
    calculated parameters of every component are read. A parameter of one component whose
    name is a calculated parameter of another (ControlInputs' ``trim_theta_*`` and the
    Helicopter's ``trim_theta_*``) is bound to it: that is how the control generator
    holds the helicopter's own trim, whatever the parameter files say.
+   Both passes run in a child process (see "libcosim (in a child process)" below).
 3. Pass 2: the system is loaded again, those parameters set, and run with libcosim's
    fixed-step master. The CSV has ``time`` and every output of every component (bare names,
    as in ``heli-fmu simulate``: ``u .. C_T`` of the Helicopter, then the controls it
@@ -235,13 +240,13 @@ def _check_helicopter(comp: Component, where: str) -> None:
     try:
         load_helicopter().replace(values)
     except ConfigError as exc:
-        raise SSPError(f"{where}: {comp.name}: {exc}") from None
+        raise SSPError(f"{where}: component {comp.name}: {exc}") from None
     mu = comp.parameters.get("mu", I.BY_NAME["mu"].start)
     turn = comp.parameters.get("turn_rate", I.BY_NAME["turn_rate"].start)
     try:
         FlightCondition(mu=float(mu), turn_rate=float(turn))
     except ValueError as exc:
-        raise SSPError(f"{where}: {comp.name}: {exc}") from None
+        raise SSPError(f"{where}: component {comp.name}: {exc}") from None
 
 
 def _number(el: ET.Element, attr: str, where: str, default=None):
@@ -337,7 +342,7 @@ def _inspect(path: Path, files: _Files) -> System:
                 _check_parameter(comp, pname, typ, where)
                 _check_range(comp, pname, value, where)
                 comp.parameters[pname] = value
-        _check_helicopter(comp, f"{path.name}: component {name}")
+        _check_helicopter(comp, path.name)
         components.append(comp)
     by_name = {c.name: c for c in components}
     connections = []
@@ -624,6 +629,10 @@ def run(path: str | os.PathLike, step_size: float | None = None,
             raise SSPError(f"{path}: no stop time in the default experiment; give --duration")
         if not (math.isfinite(h) and h > 0 and math.isfinite(stop) and stop > 0):
             raise SSPError(f"step size and duration must be positive, got {h} and {stop}")
+        from ..fmu.interface import MAX_COMMUNICATION_STEP, MIN_COMMUNICATION_STEP
+        if not MIN_COMMUNICATION_STEP <= h <= MAX_COMMUNICATION_STEP:
+            raise SSPError(f"{path}: step size {h:g} s is outside {MIN_COMMUNICATION_STEP:g} "
+                           f"to {MAX_COMMUNICATION_STEP:g} s")
         try:
             check_run_size(stop, h, "step size")
         except ValueError as exc:
@@ -663,14 +672,18 @@ def cmd_ssp_run(args) -> int:
 
 def add_commands(sub) -> None:
     """Register ``ssp-run`` on the CLI's subparsers."""
-    from ..cli import _output, _positive
+    from ..cli import _in_range, _output
+    from ..fmu.interface import MAX_COMMUNICATION_STEP, MIN_COMMUNICATION_STEP
+    from ..simulate import MAX_DURATION
     p = sub.add_parser("ssp-run", help="simulate an SSP archive with libcosim, to CSV")
     p.add_argument("archive", help="dist/<case>.ssp (or an SSP folder, or its .ssd)")
     p.add_argument("--output", required=True, type=_output,
-                   help="CSV file (- for standard output)")
-    p.add_argument("--step-size", type=_positive, default=None,
+                   help="CSV file (- for standard output; see heli-fmu simulate)")
+    p.add_argument("--step-size", default=None,
+                   type=_in_range(MIN_COMMUNICATION_STEP, MAX_COMMUNICATION_STEP, "s",
+                                  include_lo=True),
                    help="communication step, s (default: the archive's, 0.01)")
-    p.add_argument("--duration", type=_positive, default=None,
+    p.add_argument("--duration", type=_in_range(0.0, MAX_DURATION, "s"), default=None,
                    help="simulated time, s (default: the archive's stop time)")
     p.set_defaults(func=cmd_ssp_run)
 
