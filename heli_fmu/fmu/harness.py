@@ -317,8 +317,8 @@ def _check_fmu(path: str) -> Path:
 
 def cmd_fmu_run(args) -> int:
     from ..cli import CLIError
+    case = _case_from_args(args)          # the arguments first: no FMU is opened for them
     fmu = _check_fmu(args.fmu)
-    case = _case_from_args(args)
     if args.cross_check and not case.uses_default_parameters():
         raise CLIError("--cross-check needs the FMU's default parameters (an importer sets "
                        "none): --inflow dynamic --mu 0 --turn-rate 0 --azimuth-step 0.5 "

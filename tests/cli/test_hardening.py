@@ -228,7 +228,7 @@ def test_linearize_smallest_allowed_perturbation_is_not_zero(capsys):
 def test_fmu_run_step_limits(tmp_path, args, needle):
     from heli_fmu.fmu import interface as I
     assert (I.MIN_COMMUNICATION_STEP, I.MAX_COMMUNICATION_STEP) == (1e-6, 10.0)
-    p = cli_subprocess("fmu-run", REPO / "dist" / "Helicopter.fmu", *args,
+    p = cli_subprocess("fmu-run", tmp_path / "never-opened.fmu", *args,
                        "--output", tmp_path / "o.csv", timeout=60)
     assert p.returncode == 2, p.stderr[-2000:]
     assert needle in one_line(p.stderr)
