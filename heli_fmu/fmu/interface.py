@@ -198,10 +198,6 @@ VARIABLES: tuple[Variable, ...] = _variables()
 BY_NAME: dict[str, Variable] = {v.name: v for v in VARIABLES}
 INPUTS = tuple(v.name for v in VARIABLES if v.causality == INPUT)
 OUTPUTS = tuple(v.name for v in VARIABLES if v.causality == OUTPUT)
-#: longest communication step the FMU takes, s: a longer fmi2DoStep is a Discard (it would
-#: run for minutes without returning to the host; 10 s is about 38,000 integration steps
-#: at 0.5 deg)
-MAX_COMMUNICATION_STEP = 10.0
 CALCULATED_PARAMETERS = tuple(v.name for v in VARIABLES if v.causality == CALCULATED)
 HELICOPTER_PARAMETERS = tuple(PARAMETER_INFO)
 assert INPUTS == C.CONTROLS and OUTPUTS == C.OUTPUT_NAMES
