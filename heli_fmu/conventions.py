@@ -70,6 +70,16 @@ OUTPUT_UNITS = {
     **{n: "rad" for n in MBC_NAMES}, **{f"beta_{k}": "rad" for k in range(1, N_BLADES + 1)},
 }
 
+# --- outputs of the linear model's state-space export (LinearModel.to_statespace) ---
+HEADING_RATE = "psi_dot"
+"""Heading rate (rad/s), d psi/dt of the rigid-body kinematics."""
+VERTICAL_RATE = "h_dot"
+"""Vertical rate (m/s), positive up: -d z_e/dt."""
+LINEAR_OUTPUTS = (*BODY_STATES, HEADING_RATE, VERTICAL_RATE)
+"""Outputs of ``LinearModel.to_statespace()``: the eight states, then the two rates."""
+FREQUENCY_RESPONSE_OUTPUTS = ("p", "q", "r", "phi", "theta", "psi", VERTICAL_RATE)
+"""Responses of the handling-qualities Bode data (psi is the integral of psi_dot)."""
+
 INFLOW_MODELS = ("uniform", "drees", "updated_drees", "dynamic")
 """Inflow model names; the index is the model id used by the kernel and the FMU enum."""
 UNIFORM, DREES, UPDATED_DREES, DYNAMIC = range(4)

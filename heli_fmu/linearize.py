@@ -22,13 +22,18 @@ BASELINE_CONTROL = np.array([0.1, 0.1, 0.1, 0.1])                       # rad
 
 @dataclass
 class LinearModel:
-    """x' = A x + B u, y = C x + D u about a trim point; SI units."""
+    """x' = A x + B u, y = C x + D u about a trim point; SI units.
+
+    ``trim_state`` holds the body states (u..phi, SI) of the trim point; it is needed only
+    by ``to_statespace`` for the heading-rate and vertical-rate outputs.
+    """
 
     A: np.ndarray
     B: np.ndarray
     states: tuple = C.BODY_STATES
     inputs: tuple = C.CONTROLS
     perturbation_scale: float = 1.0
+    trim_state: np.ndarray | None = None
 
     @property
     def C(self) -> np.ndarray:
@@ -66,6 +71,47 @@ class LinearModel:
             if tau > 0:
                 out[i] = scipy.linalg.expm(M * tau)[:n, n]
         return out
+
+    def output_matrix(self) -> np.ndarray:
+        """C of ``to_statespace`` (10 x 8): the eight states, then the heading rate psi_dot
+        (rad/s) and the vertical rate h_dot (m/s, up), linearised about ``trim_state``.
+
+            psi' = (q sin(Phi) + r cos(Phi)) / cos(Theta)       (rigid_body.attitude_rates)
+            h'   = -z_e' = u sin(Theta) - (v sin(Phi) + w cos(Phi)) cos(Theta)
+        """
+        if self.trim_state is None:
+            raise ValueError("this linear model has no trim state: the heading-rate and "
+                             "vertical-rate outputs need one (linearize() records it)")
+        if tuple(self.states) != C.BODY_STATES:
+            raise ValueError(f"output_matrix needs the body states {C.BODY_STATES}")
+        u, v, w, _, q, r, th, ph = (float(x) for x in self.trim_state)
+        st, ct, sp, cp = np.sin(th), np.cos(th), np.sin(ph), np.cos(ph)
+        psi_dot = np.zeros(C.N_BODY)
+        psi_dot[C.IQ] = sp / ct
+        psi_dot[C.IR] = cp / ct
+        psi_dot[C.ITHETA] = (q * sp + r * cp) * st / ct ** 2
+        psi_dot[C.IPHI] = (q * cp - r * sp) / ct
+        h_dot = np.zeros(C.N_BODY)
+        h_dot[C.IU] = st
+        h_dot[C.IV] = -sp * ct
+        h_dot[C.IW] = -cp * ct
+        h_dot[C.ITHETA] = u * ct + (v * sp + w * cp) * st
+        h_dot[C.IPHI] = (-v * cp + w * sp) * ct
+        return np.vstack([np.eye(C.N_BODY), psi_dot, h_dot])
+
+    def to_statespace(self):
+        """The model as a python-control ``StateSpace`` with named signals.
+
+        States and inputs are ``conventions.BODY_STATES`` and ``conventions.CONTROLS``;
+        outputs ``conventions.LINEAR_OUTPUTS`` (the states, ``psi_dot`` and ``h_dot``, see
+        ``output_matrix``). A and B are the model's own arrays (copied); D is zero.
+        """
+        import control               # only here: keeps the FMU's start-up light
+        Cm = self.output_matrix()
+        return control.ss(self.A.copy(), self.B.copy(), Cm,
+                          np.zeros((Cm.shape[0], len(self.inputs))),
+                          states=list(self.states), inputs=list(self.inputs),
+                          outputs=list(C.LINEAR_OUTPUTS), name="heli_fmu_linear")
 
     def as_dict(self) -> dict:
         return {
@@ -106,4 +152,5 @@ def linearize(params, op: OperatingPoint, perturbation_scale: float = 0.1) -> Li
         u = op.controls.copy()
         u[j] += d
         B[:, j] = (body_derivatives(params, op.x0, u) - f0) / d
-    return LinearModel(A, B, perturbation_scale=perturbation_scale)
+    return LinearModel(A, B, perturbation_scale=perturbation_scale,
+                       trim_state=op.x0[:C.N_BODY].copy())
