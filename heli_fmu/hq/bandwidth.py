@@ -22,9 +22,13 @@ Definitions, on the attitude response to the cockpit control (phase phi(omega)):
   tau_p = (-pi - phi(2 omega_180)) / (2 omega_180).
 
 Sign and branch: the response must be taken in the control sense that gives a positive
-low-frequency attitude response (``sign=-1`` flips it), and the unwrapped phase is put on
-the branch with phi(omega_min) in (-270, 90] deg, which holds for an attitude response
-(about 0 deg) and a rate response (about -90 deg) above its low-frequency modes.
+attitude response (``sign=-1`` flips it). The unwrapped phase is put on the branch with
+phi(omega_ref) in (-270, 90] deg, which holds for an attitude response (about 0 deg) and
+a rate response (about -90 deg) above its low-frequency modes, and the crossings are
+searched above omega_ref only. A helicopter's slow modes (phugoid, spiral, 0.1-0.5
+rad/s for the paper's helicopter) each shift the phase by up to 180 deg, so omega_ref
+must lie above them: ``reference_frequency`` gives a documented choice for a linear
+model.
 """
 
 from __future__ import annotations
@@ -82,8 +86,31 @@ def _interp_log(omega, y, i, level):
     return math.exp(l0 + t * (l1 - l0))
 
 
+def reference_frequency(poles, factor: float = 2.0, below: float = 1.0,
+                        damping: float = 0.5) -> float:
+    """A frequency above the slow modes that spoil the phase branch: factor times the
+    largest |pole| among the unstable poles and the oscillatory poles with damping ratio
+    under ``damping``, of modulus under ``below`` (rad/s); omega = 0.1 * below if there
+    are none.
+
+    Such a mode turns the phase by 180 deg (a pair by 360 deg) close to its own frequency;
+    twice above it the phase has settled within a few degrees for light damping. Stable,
+    well-damped modes are part of the response the bandwidth judges and are kept.
+    """
+    sel = []
+    for p in np.atleast_1d(np.asarray(poles, dtype=complex)):
+        m = abs(p)
+        if not 0 < m < below:
+            continue
+        zeta = -p.real / m
+        if p.real > 0 or (abs(p.imag) > 0 and zeta < damping):
+            sel.append(m)
+    return factor * max(sel) if sel else 0.1 * below
+
+
 def attitude_bandwidth(omega, response, response_type: str = RATE, sign: float = 1.0,
-                       response_fn=None) -> BandwidthResult:
+                       response_fn=None, omega_ref: float | None = None
+                       ) -> BandwidthResult:
     """Bandwidth and phase delay (ADS-33E-PRF, see the module docstring).
 
     Args:
@@ -94,6 +121,8 @@ def attitude_bandwidth(omega, response, response_type: str = RATE, sign: float =
         response_fn: optional callable omega -> complex response (an exact linear model);
             with it every crossing is refined by root finding, without it it is
             interpolated linearly in log omega between grid points.
+        omega_ref: frequency (rad/s) above the slow modes where the phase branch is
+            fixed and above which the crossings are searched; default omega[0].
     Returns:
         BandwidthResult.
     """
@@ -106,6 +135,11 @@ def attitude_bandwidth(omega, response, response_type: str = RATE, sign: float =
             or np.any(np.diff(omega) <= 0) or omega[0] <= 0:
         raise ValueError("omega must be positive and increasing, the response the same "
                          "length (at least 3 points)")
+    if omega_ref is not None:
+        if not omega[0] <= omega_ref < omega[-1]:
+            raise ValueError(f"omega_ref {omega_ref!r} is outside the frequency range")
+        k = int(np.searchsorted(omega, omega_ref))
+        omega, H = omega[k:], H[k:]
     phase = np.unwrap(np.angle(H))
     phase -= 2 * math.pi * math.ceil((phase[0] - math.pi / 2) / (2 * math.pi))
     gain_db = 20.0 * np.log10(np.abs(H))
@@ -138,6 +172,9 @@ def attitude_bandwidth(omega, response, response_type: str = RATE, sign: float =
         def solve_gain(i, level):
             return _interp_log(omega, gain_db, i, level)
 
+    if omega_ref is not None and phase[0] <= -math.pi + PHASE_MARGIN:
+        notes.append("phase is already at or below -135 deg at omega_ref: the bandwidth "
+                     "lies among the slow modes and is not determined")
     i180 = _first_crossing(omega, phase, -math.pi)
     w180 = solve_phase(i180, -math.pi) if i180 is not None else None
     i135 = _first_crossing(omega, phase, -math.pi + PHASE_MARGIN)
@@ -165,10 +202,11 @@ def attitude_bandwidth(omega, response, response_type: str = RATE, sign: float =
         else:
             notes.append("2 omega_180 is above the frequency range: no phase delay")
 
-    if response_type == ATTITUDE or w_gain is None:
-        bw, crit = w_phase, ("phase" if w_phase is not None else None)
-    elif w_phase is None:
-        bw, crit = w_gain, "gain"
+    if w_phase is None:
+        # without the phase bandwidth neither rule can be applied
+        bw, crit = None, None
+    elif response_type == ATTITUDE or w_gain is None:
+        bw, crit = w_phase, "phase"
     else:
         bw, crit = (w_gain, "gain") if w_gain < w_phase else (w_phase, "phase")
     return BandwidthResult(response_type, w180, w_phase, w_gain, bw, crit, tau_p,

@@ -107,3 +107,29 @@ def test_negative_control_sense_and_missing_crossings():
     assert res.omega_180 is None and res.phase_delay is None and res.omega_bw_gain is None
     assert res.bandwidth == pytest.approx(10.0, rel=1e-3)       # atan(0.1 w) = 45 deg
     assert any("-180" in n for n in res.notes)
+
+
+def test_slow_modes_are_skipped_with_a_reference_frequency():
+    """A slow unstable oscillation (the phugoid-like pair 0.0175 +- 0.35j) turns the
+    phase by 360 deg below 1 rad/s; with omega_ref above it the crossings are those of
+    the continuous phase phi(w) = -pi/2 - atan(wT) - w tau + arg M(jw), found here by
+    root finding (arg M is near 0 above 1 rad/s, so np.angle does not wrap)."""
+    from heli_fmu.hq.bandwidth import reference_frequency
+    K, T, tau = 2.0, 0.1, 0.08
+    num, den = [1.0, 0.012, 0.09], [1.0, -0.035, 0.1225]
+    M = lambda w: np.polyval(num, 1j * w) / np.polyval(den, 1j * w)   # noqa: E731
+    H = lambda w: M(w) * rate_system(K, T, tau)(w)                    # noqa: E731
+    phi = lambda w: -math.pi / 2 - math.atan(w * T) - w * tau + np.angle(M(w))  # noqa
+    w180 = brentq(lambda w: phi(w) + math.pi, 1.0, 50.0)
+    w135 = brentq(lambda w: phi(w) + 3 * math.pi / 4, 1.0, 50.0)
+    tau_p = (-math.pi - phi(2 * w180)) / (2 * w180)
+    omega = log_grid(0.05, 100.0, 3000)
+    w_ref = reference_frequency(np.roots(den))
+    assert w_ref == pytest.approx(2 * abs(np.roots(den)[0]), rel=1e-12)
+    res = attitude_bandwidth(omega, H(omega), RATE, response_fn=H, omega_ref=w_ref)
+    assert res.omega_180 == pytest.approx(w180, rel=1e-9)
+    assert res.omega_bw_phase == pytest.approx(w135, rel=1e-9)
+    assert res.phase_delay == pytest.approx(tau_p, rel=1e-9)
+    # from the bottom of the range the slow pair's phase turn spoils the branch
+    naive = attitude_bandwidth(omega, H(omega), RATE, response_fn=H)
+    assert naive.omega_bw_phase != pytest.approx(w135, rel=1e-3)
