@@ -1,0 +1,127 @@
+"""Frequency sweeps of the non-linear model about trim, through the native Simulator.
+
+The bare airframe drifts off trim in a long sweep (the paper's helicopter has an unstable
+slow oscillation in hover, Table 3), so the sweep runs inside a stabilising loop:
+
+* the loop is full body-state feedback u = u_trim + delta - K (x - x_trim) on the eight
+  states u, v, w, p, q, r, theta, phi (SI), with K the linear-quadratic regulator of the
+  8-state linear model for Q = q_weight I, R = I (python-control ``lqr``). A small
+  q_weight gives a low-gain loop: it moves the unstable poles to their mirror images and
+  the stable ones little, so it holds trim without dominating the response;
+* it is applied at every ``update_steps`` integration steps (sample and hold), and the
+  sweep delta (a ``sweep.Chirp``) is added to one control.
+
+What is compared is the response from the sweep input delta to the outputs, with the
+same loop closed around the linear model, A_cl = A - B K (``closed_loop_linear``). The
+spectral estimate is taken against the delta actually applied (held at the loop's
+sample times). With the loop closed the inputs are correlated with the outputs, so this
+is not the bare-airframe response; estimating that from several sweeps (one per
+control, multi-input spectra) is not done here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .. import conventions as C
+from ..rigid_body import earth_velocity
+from .frequency import FrequencyResponse
+from .sweep import Chirp, spectral_response
+
+Q_WEIGHT = 1e-3
+
+
+def stabilising_gain(lin, q_weight: float = Q_WEIGHT) -> np.ndarray:
+    """K (4 x 8) of the LQR of a LinearModel with Q = q_weight I, R = I (SI units)."""
+    import control
+    K, _, _ = control.lqr(lin.A, lin.B, q_weight * np.eye(lin.A.shape[0]),
+                          np.eye(lin.B.shape[1]))
+    return np.asarray(K)
+
+
+def closed_loop_linear(lin, K):
+    """The LinearModel with the loop closed: A - B K, the same B (the sweep input)."""
+    return replace(lin, A=lin.A - lin.B @ K)
+
+
+@dataclass
+class SweepRecord:
+    """Time histories of a non-linear sweep, at the loop's sample times (SI).
+
+    ``delta``: sweep input applied (rad); ``controls`` (n, 4) the total controls;
+    ``outputs``: {name: array} for p, q, r, phi, theta, psi and h_dot (perturbations
+    from trim)."""
+
+    time: np.ndarray
+    delta: np.ndarray
+    controls: np.ndarray
+    outputs: dict
+    control: str
+    dt: float
+
+
+def run_sweep(model, op, control: str, chirp: Chirp, K=None, azimuth_step_deg: float = 5.0,
+              update_steps: int = 2, integrator: str = "rk4", tail: float = 5.0,
+              progress=None) -> SweepRecord:
+    """Sweep one control of the non-linear model about op inside the stabilising loop.
+
+    Args:
+        model: HelicopterModel; op: its OperatingPoint.
+        control: the swept control (``conventions.CONTROLS``).
+        chirp: the sweep input (rad).
+        K: loop gain (4 x 8); default ``stabilising_gain`` of the model's linearisation.
+        azimuth_step_deg, integrator: the Simulator's step and method.
+        update_steps: integration steps per loop update (sample and hold).
+        tail: time after the sweep (s), recorded with the loop holding trim.
+        progress: optional callable(fraction done).
+    """
+    j = C.CONTROLS.index(control)
+    if K is None:
+        K = stabilising_gain(model.linearize(op))
+    sim = model.simulator(op, azimuth_step_deg, integrator)
+    dt = update_steps * sim.h
+    n = int(math.ceil((chirp.start + chirp.duration + tail) / dt)) + 1
+    x_trim = op.x0[:C.N_BODY].copy()
+    u_trim = op.controls.copy()
+    out0 = np.array(sim.output_list())
+    names = ("p", "q", "r", "phi", "theta", "psi")
+    idx = [C.OUTPUT_NAMES.index(nm) for nm in names]
+    i_u, i_psi = C.OUTPUT_NAMES.index("u"), C.OUTPUT_NAMES.index("psi")
+    rec = np.empty((n, len(names) + 1))
+    ctrl = np.empty((n, 4))
+    delta = np.empty(n)
+    t = np.arange(n) * dt
+    h0 = None
+    for k in range(n):
+        y = np.array(sim.output_list())
+        x = y[i_u:i_u + C.N_BODY]
+        d = float(chirp.value(t[k]))
+        u = u_trim - K @ (x - x_trim)
+        u[j] += d
+        u_, v_, w_ = y[0], y[1], y[2]
+        zd = earth_velocity(u_, v_, w_, y[C.OUTPUT_NAMES.index("theta")],
+                            y[C.OUTPUT_NAMES.index("phi")], y[i_psi])[2]
+        hd = -zd
+        h0 = hd if h0 is None else h0
+        rec[k, :len(names)] = y[idx] - out0[idx]
+        rec[k, -1] = hd - h0
+        ctrl[k] = u
+        delta[k] = d
+        sim.set_controls(u)
+        sim.advance(dt)
+        if progress is not None and k % 2000 == 0:
+            progress(k / n)
+    outputs = {nm: rec[:, i] for i, nm in enumerate(names)}
+    outputs[C.VERTICAL_RATE] = rec[:, -1]
+    return SweepRecord(t, delta, ctrl, outputs, control, dt)
+
+
+def sweep_response(record: SweepRecord, output: str, window_s: float,
+                   overlap: float = 0.75, omega_range=(0.3, 30.0)) -> FrequencyResponse:
+    """Spectral estimate of output / delta from a SweepRecord (psi from its rate)."""
+    return spectral_response(record.delta, record.outputs[output], record.dt, window_s,
+                             overlap, omega_range, record.control, output,
+                             differentiate=(output == "psi"))
