@@ -7,4 +7,6 @@ Pure functions in SI units (rad, rad/s, s, m/s); degrees and decibels only in th
 from .bandwidth import ATTITUDE, RATE, BandwidthResult, attitude_bandwidth  # noqa: F401
 from .frequency import (FrequencyResponse, linear_frequency_response,  # noqa: F401
                         log_grid, response_function)
+from .boundaries import NOT_ASSESSED, assess, load_boundaries  # noqa: F401
+from .heave import HeaveFit, fit_heave  # noqa: F401
 from .sweep import Chirp, spectral_response  # noqa: F401

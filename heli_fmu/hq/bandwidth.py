@@ -3,7 +3,9 @@
 Source: ADS-33E-PRF, "Handling Qualities Requirements for Military Rotorcraft", US Army
 AMCOM, 29 February 2000: para. 3.2 (Response-Types), para. 3.3.2.1 (small-amplitude
 pitch and roll attitude changes, hover and low speed), 3.3.5.1 (yaw), 3.4.1.1 (forward
-flight), and the standard's figure of the bandwidth and phase-delay definitions.
+flight), and the standard's figure of the bandwidth and phase-delay definitions
+(paragraph numbers beyond 3.2 as the standard is commonly cited; the stored copy found
+shows its contents only to 3.2.1, see docs/handling-qualities.md).
 The rule for which bandwidth applies is also stated, citing ADS-33E, in the stored page
 https://ryanporto.com/?p=4735 ("For ACAH the bandwidth is defined by the 45 degree phase
 margin frequency. For rate response systems the bandwidth is the lesser of the 45

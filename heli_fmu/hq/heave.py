@@ -10,7 +10,8 @@ i.e. for a step of size d at t0:  h_dot(t) = K d (1 - exp(-(t - t0 - tau) / T)) 
 t > t0 + tau and 0 before. Here the fit is a least-squares fit in the time domain
 (scipy.optimize.least_squares, several starts) and its quality is reported as the
 coefficient of determination r^2 = 1 - SS_res / SS_tot and the RMS residual. The names
-are the standard's T_hdot_eq (``T``) and tau_hdot_eq (``tau``).
+are the standard's T_hdot_eq (``T``) and tau_hdot_eq (``tau``). (Paragraph number as the
+standard is commonly cited, see docs/handling-qualities.md.)
 """
 
 from __future__ import annotations
