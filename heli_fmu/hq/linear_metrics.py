@@ -59,8 +59,9 @@ def linear_summary(lin, boundaries=None) -> dict:
 
     Keys ``roll``, ``pitch``, ``yaw`` (``bandwidth_rad_s``, ``phase_delay_s`` and the
     crossing frequencies) and ``heave`` (``K_m_s_per_rad``, ``T_s``, ``tau_s``,
-    ``r_squared``); each with ``level`` from the boundary file (the shipped one by
-    default)."""
+    ``r_squared``), each with ``level`` from the boundary file (the shipped one by
+    default); ``modes``: every pole with natural frequency and damping ratio (mid-term
+    modes; no Level, no boundary is shipped)."""
     boundaries = load_boundaries() if boundaries is None else boundaries
     out = {}
     for axis in AXES:
@@ -71,6 +72,10 @@ def linear_summary(lin, boundaries=None) -> dict:
                   "response_type": r.response_type, "notes": list(r.notes)}
         values["level"] = assess(axis, values, boundaries).as_dict()
         out[axis] = values
+    wn, zeta, poles = lin.damp()
+    out["modes"] = [{"real_1_s": float(p.real), "imag_rad_s": float(p.imag),
+                     "natural_frequency_rad_s": float(w), "damping_ratio": float(z)}
+                    for w, z, p in zip(wn, zeta, poles)]
     h = linear_heave(lin)
     heave = {"K_m_s_per_rad": h.K, "T_s": h.T, "tau_s": h.tau, "r_squared": h.r_squared,
              "rms_m_s": h.rms, "fit_duration_s": h.duration}

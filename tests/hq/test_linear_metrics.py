@@ -48,6 +48,12 @@ def test_summary_reports_every_metric_and_level(lin):
     for axis in AXES:
         assert {"bandwidth_rad_s", "phase_delay_s", "level"} <= set(s[axis])
     assert {"T_s", "tau_s", "K_m_s_per_rad", "level"} <= set(s["heave"])
+    poles = [complex(m["real_1_s"], m["imag_rad_s"]) for m in s["modes"]]
+    np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(lin.eigenvalues()))
+    for m in s["modes"]:
+        z = complex(m["real_1_s"], m["imag_rad_s"])
+        assert m["natural_frequency_rad_s"] == pytest.approx(abs(z))
+        assert m["damping_ratio"] == pytest.approx(-z.real / abs(z))
     shipped = load_boundaries()
     for metric in (*AXES, "heave"):
         if not shipped.for_metric(metric):
