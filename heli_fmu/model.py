@@ -30,8 +30,11 @@ class HelicopterModel:
             raise ValueError(f"blade stations must be an integer >= 2, got {stations!r}")
         self.params = kernel_params(self.helicopter, self.inflow_id, stations)
 
-    def trim(self, condition: FlightCondition | None = None) -> OperatingPoint:
-        return Trimmer(self.params, self.inflow).solve(condition or FlightCondition())
+    def trim(self, condition: FlightCondition | None = None,
+             initial: OperatingPoint | None = None) -> OperatingPoint:
+        """Trim a flight condition, starting from ``initial`` (a trim of this inflow
+        model, e.g. a neighbouring grid point) when given."""
+        return Trimmer(self.params, self.inflow).solve(condition or FlightCondition(), initial)
 
     def linearize(self, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
         return linearize(self.params, op, perturbation_scale)

@@ -182,12 +182,28 @@ class Trimmer:
             S[:, j] = (xj - x) / d
         return J, S
 
-    def solve(self, cond: FlightCondition) -> "OperatingPoint":
+    def start_from(self, op: "OperatingPoint") -> np.ndarray:
+        """Trim variables and rotor state of a trimmed point (a neighbour, for continuation
+        across a grid), as the starting guess of another flight condition."""
+        if op.inflow != self.inflow_name:
+            raise ValueError(f"a trim with {op.inflow} inflow cannot start a "
+                             f"{self.inflow_name} trim")
+        y = [*op.controls, op.theta, op.phi]
+        if self.time_invariant:
+            y.append(op.x0[C.ILAMBDA])
+        self.x_rotor = np.array(op.x0, dtype=float)
+        return np.array(y, dtype=float)
+
+    def solve(self, cond: FlightCondition,
+              initial: "OperatingPoint | None" = None) -> "OperatingPoint":
         """Newton-Raphson with a forward-difference Jacobian, updated by Broyden's rank-one
         formula between iterations and recomputed when a step fails to reduce the
         residual; each step is halved until the residual decreases. Each inner loop
-        starts from the converged rotor state moved by its sensitivity to the step."""
-        y = self.initial_guess(cond)
+        starts from the converged rotor state moved by its sensitivity to the step.
+
+        The iteration starts from ``initial`` (a trimmed point of the same inflow model)
+        when given, else from momentum theory (``initial_guess``)."""
+        y = self.initial_guess(cond) if initial is None else self.start_from(initial)
         res, x, aux = self.residual(y, cond, self.x_rotor)
         self.x_rotor = x
         norm = np.max(np.abs(res))
