@@ -167,10 +167,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_reproduce)
 
     from .fmu import harness
+    from . import sweep
     from .ssp import ecos, runner
     harness.add_commands(sub)
     runner.add_commands(sub)
     ecos.add_commands(sub)
+    sweep.add_commands(sub)
     return ap
 
 

@@ -1,0 +1,84 @@
+"""``heli-fmu sweep`` and ``heli-fmu fmu-sweep``: registered in heli_fmu.cli by
+``add_commands``. A bad spec is a SpecError (a ConfigError): one line, exit status 2,
+before any work; failed points are results (exit status 0)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def _workers(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text}")
+    return n
+
+
+def _scheduler(text: str) -> str:
+    if "://" not in text:
+        raise argparse.ArgumentTypeError(f"expected an address like tcp://HOST:PORT, "
+                                         f"got {text}")
+    return text
+
+
+def _engine_args(p) -> None:
+    p.add_argument("--output", required=True, metavar="DIR",
+                   help="output folder (store sweep.zarr, plots/); the same command "
+                        "resumes an interrupted sweep there")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=_workers, default=None, metavar="N",
+                   help="worker processes of the local cluster (default: one per core)")
+    g.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
+                   help="run on an existing dask cluster instead (dask scheduler / "
+                        "dask worker ADDRESS)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or dashboard line")
+
+
+def _summary(report, what: str) -> None:
+    counts = ", ".join(f"{k} {v}" for k, v in report.counts.items() if v and k != "missing")
+    rate = f" in {report.wall_s:.1f} s ({report.rate:.2f} points/s)" if report.computed else ""
+    print(f"wrote {report.output / 'sweep.zarr'}: {report.total} {what} ({counts}); "
+          f"computed {report.computed}{rate}, {report.already_done} were already done")
+
+
+def cmd_sweep(args) -> int:
+    from . import engine
+    from .spec import load_spec
+    spec = load_spec(args.spec)
+    report = engine.run(spec, args.output, workers=args.workers, scheduler=args.scheduler,
+                        quiet=args.quiet)
+    _summary(report, "points")
+    return 0
+
+
+def cmd_fmu_sweep(args) -> int:
+    from ..cli import CLIError
+    from . import engine
+    from .spec import load_fmu_spec
+    if not Path(args.fmu).is_file():
+        raise CLIError(f"no such FMU: {args.fmu} (build it with: python build_fmu.py)")
+    spec = load_fmu_spec(args.spec)
+    report = engine.run(spec, args.output, workers=args.workers, scheduler=args.scheduler,
+                        quiet=args.quiet, fmu=args.fmu)
+    _summary(report, "runs")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add ``sweep`` and ``fmu-sweep`` to heli-fmu's sub-parsers."""
+    p = sub.add_parser("sweep", help="envelope sweep (trim, power, eigenvalues) on dask")
+    p.add_argument("spec", metavar="SPEC.toml", help="sweep specification (docs/sweeps.md)")
+    _engine_args(p)
+    p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("fmu-sweep", help="Monte Carlo / grid of FMU runs (fmpy) on dask")
+    p.add_argument("fmu", help="the FMU, e.g. dist/Helicopter.fmu")
+    p.add_argument("spec", metavar="SPEC.toml", help="fmu-sweep specification "
+                                                     "(docs/sweeps.md)")
+    _engine_args(p)
+    p.set_defaults(func=cmd_fmu_sweep)
+

@@ -1,0 +1,233 @@
+"""Running a sweep on dask.distributed: a ``LocalCluster`` of worker processes (one thread
+each: the model and pythonfmu hold the GIL) by default, or an existing cluster by its
+scheduler address. The driver (this process) owns the store; workers only compute.
+
+Ordering and trim continuation: the points of each inflow model are taken in grid order
+with the first axis varying fastest (e.g. along mu, line by line). The driver keeps at
+most ``2 x (worker threads)`` points in flight and submits the next one when one
+finishes, so each worker always has a point queued. A point is given, when it is
+submitted, the trim of the nearest point (Euclidean distance in grid indices, same
+inflow model, at most one step away along every axis) that has finished with a trim,
+in this run or an earlier one (none: the momentum-theory guess); on a
+cluster that is the nearest point finished by then, so which neighbour seeds which point
+depends on timing, not the result (the trim is the same to its tolerance). A seeded trim
+that fails is tried again from the momentum-theory guess.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .spec import FMUSpec, SweepSpec
+from .store import Store
+from .variables import ERROR, OK, STATUS
+
+IN_FLIGHT_PER_THREAD = 2
+HOST = "127.0.0.1"
+
+
+@dataclass
+class SweepReport:
+    output: Path
+    total: int
+    already_done: int
+    computed: int
+    counts: dict = field(default_factory=dict)    # status name -> points (whole store)
+    wall_s: float = 0.0
+    dashboard: str | None = None
+    workers: int = 0
+
+    @property
+    def rate(self) -> float:
+        return self.computed / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+@contextlib.contextmanager
+def client_for(workers: int | None = None, scheduler: str | None = None):
+    """A dask Client: to the scheduler at ``scheduler``, else to a new LocalCluster of
+    ``workers`` processes (default: one per core) on 127.0.0.1."""
+    from distributed import Client, LocalCluster
+    if scheduler:
+        with Client(scheduler, timeout="30s") as client:
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host=HOST,
+                      dashboard_address=f"{HOST}:0", silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
+        yield client
+
+
+def _threads(client) -> int:
+    return max(1, sum(client.nthreads().values()))
+
+
+class Continuation:
+    """Finished trims by grid index, per inflow model, and the nearest one to a point."""
+
+    def __init__(self, spec: SweepSpec):
+        self.shape = spec.shape
+        self.index: dict[int, list] = {}
+        self.seeds: dict[int, dict] = {}
+
+    def add(self, flat: int, seed: dict) -> None:
+        idx = np.unravel_index(flat, self.shape)
+        self.index.setdefault(int(idx[0]), []).append((flat, np.array(idx[1:], float)))
+        self.seeds[flat] = seed
+
+    def nearest(self, flat: int):
+        idx = np.unravel_index(flat, self.shape)
+        done = self.index.get(int(idx[0]))
+        if not done:
+            return None, None
+        here = np.array(idx[1:], float)
+        near = [(float(np.sum((g - here) ** 2)), f) for f, g in done
+                if np.all(np.abs(g - here) <= 1.0)]
+        if not near:
+            return None, None
+        best = min(near)[1]
+        return best, self.seeds[best]
+
+    def from_store(self, store: Store) -> None:
+        """Trims finished in earlier runs (their stored state and controls)."""
+        if "trim_state" not in store.data:
+            return
+        ok = np.flatnonzero(store.status.reshape(-1) == OK)
+        flat_vars = {n: store.data[n].reshape(len(store.status.reshape(-1)), -1)
+                     for n in ("trim_theta_0", "trim_theta_1c", "trim_theta_1s",
+                               "trim_theta_tr", "trim_theta", "trim_phi", "trim_state")}
+        for f in ok:
+            self.add(int(f), {
+                "controls": [float(flat_vars[n][f, 0]) for n in
+                             ("trim_theta_0", "trim_theta_1c", "trim_theta_1s",
+                              "trim_theta_tr")],
+                "theta": float(flat_vars["trim_theta"][f, 0]),
+                "phi": float(flat_vars["trim_phi"][f, 0]),
+                "x0": flat_vars["trim_state"][f].tolist()})
+
+
+def order(spec: SweepSpec, flats: list[int]) -> list[int]:
+    """Points of each inflow model in grid order, first axis fastest (Fortran order over
+    the axes), inflow models one after the other."""
+    shape = spec.shape
+    def key(f):
+        idx = np.unravel_index(f, shape)
+        return (idx[0], *reversed(idx[1:]))
+    return sorted(flats, key=key)
+
+
+def _progress(total: int, quiet: bool, initial: int = 0):
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, unit="point", file=sys.stderr, disable=quiet,
+                dynamic_ncols=True, smoothing=0.1, mininterval=0.2)
+
+
+def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
+        scheduler: str | None = None, quiet: bool = False, client=None,
+        fmu: str | Path | None = None, log=None) -> SweepReport:
+    """Run (or resume) a sweep into ``output``; returns counts and timings."""
+    from .plots import write_plots
+    log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    store = Store(output, spec).open()
+    try:
+        todo = store.missing()
+        report = SweepReport(Path(output), spec.size, spec.size - len(todo), 0)
+        if todo:
+            with (contextlib.nullcontext(client) if client is not None
+                  else client_for(workers, scheduler)) as c:
+                report.workers = len(c.nthreads())
+                report.dashboard = c.dashboard_link
+                if not quiet:
+                    log(f"sweep: {spec.size} points, {report.already_done} done, "
+                        f"{len(todo)} to compute on {report.workers} worker(s) "
+                        f"({_threads(c)} threads); dashboard {c.dashboard_link}")
+                t0 = time.perf_counter()
+                if isinstance(spec, FMUSpec):
+                    from .fmu_tasks import submit_fmu
+                    report.computed = _drive(c, store, order(spec, todo), quiet,
+                                             submit_fmu(c, spec, fmu))
+                else:
+                    report.computed = _drive(c, store, order(spec, todo), quiet,
+                                             _native_submitter(c, spec, store))
+                report.wall_s = time.perf_counter() - t0
+        store.flush()
+        codes = store.status.reshape(-1)
+        report.counts = {s: int(np.sum(codes == i)) for i, s in enumerate(STATUS)}
+    finally:
+        store.close()
+    if not isinstance(spec, FMUSpec):
+        write_plots(store.dataset(), spec, Path(output) / "plots")
+    return report
+
+
+def _native_submitter(client, spec: SweepSpec, store: Store):
+    from .tasks import run_point
+    points = spec.points()
+    cont = Continuation(spec)
+    cont.from_store(store)
+    compute = {"power": spec.power, "eigenvalues": spec.eigenvalues,
+               "perturbation_scale": spec.perturbation_scale,
+               "step_response": spec.step_response}
+    heli = spec.helicopter
+
+    def submit(flat: int):
+        p = points[flat]
+        seed_index, seed = cont.nearest(flat)
+        task = {"index": flat, "helicopter": heli, "inflow": p.inflow, "mu": p.mu,
+                "turn_rate": p.turn_rate, "parameters": p.parameters, "compute": compute,
+                "seed": seed, "seed_index": seed_index}
+        return client.submit(run_point, task, pure=False, key=f"point-{flat}-{os.getpid()}"
+                             f"-{store.run}")
+
+    def finished(rec: dict) -> None:
+        if rec.get("seed") is not None:
+            cont.add(int(rec["index"]), rec["seed"])
+
+    submit.finished = finished
+    return submit
+
+
+def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
+    """Keep 2 x threads points in flight; record each as it finishes."""
+    from distributed import as_completed
+    window = IN_FLIGHT_PER_THREAD * _threads(client)
+    pending = list(queue)
+    pending.reverse()
+    ac = as_completed()
+    flat_of = {}
+    for _ in range(min(window, len(pending))):
+        f = pending.pop()
+        fut = submit(f)
+        flat_of[fut.key] = f
+        ac.add(fut)
+    done = 0
+    finished = getattr(submit, "finished", None)
+    with _progress(len(queue), quiet) as bar:
+        for fut in ac:
+            flat = flat_of.pop(fut.key)
+            try:
+                rec = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the point failed
+                rec = {"index": flat, "status": ERROR, "values": {},
+                       "reason": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
+            fut.release()
+            if finished is not None:
+                finished(rec)
+            rec.pop("seed", None)
+            store.record(rec)
+            done += 1
+            bar.update(1)
+            if pending:
+                f = pending.pop()
+                nxt = submit(f)
+                flat_of[nxt.key] = f
+                ac.add(nxt)
+    return done
