@@ -124,17 +124,10 @@ class Store:
 
     def _replay(self) -> int:
         """Apply the journal's points (a killed run's, not yet flushed); returns how many."""
-        if not self.journal_path.exists():
-            return 0
         n = 0
-        with open(self.journal_path, encoding="utf-8") as f:
-            for line in f:
-                try:
-                    rec = json.loads(line)
-                except ValueError:
-                    continue               # the torn last line of a killed run
-                self._apply(rec)
-                n += 1
+        for rec in journal_records(self.journal_path):
+            self._apply(rec)
+            n += 1
         return n
 
     # ------------------------------------------------------------ points
@@ -197,8 +190,32 @@ class Store:
         return xr.open_zarr(str(self.path), consolidated=False)
 
 
+def journal_records(path: Path):
+    """The points of a journal, in order; a torn (last) line is skipped."""
+    if not path.exists():
+        return
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            try:
+                yield json.loads(line)
+            except ValueError:
+                continue
+
+
 def open_results(directory: str | Path):
-    """The Dataset of a sweep's output folder, fully loaded."""
+    """The Dataset of a sweep's output folder, fully loaded, with the points of its
+    journal applied (a running or killed sweep's latest points); reads only."""
     import xarray as xr
-    with xr.open_zarr(str(Path(directory) / STORE_NAME), consolidated=False) as ds:
-        return ds.load()
+    directory = Path(directory)
+    with xr.open_zarr(str(directory / STORE_NAME), consolidated=False) as ds:
+        ds = ds.load()
+    for rec in journal_records(directory / JOURNAL_NAME):
+        idx = dict(zip(ds["status"].dims, np.unravel_index(int(rec["index"]),
+                                                           ds["status"].shape)))
+        for name, value in rec.get("values", {}).items():
+            if name in ds.data_vars and set(idx) <= set(ds[name].dims):
+                ds[name][idx] = value
+        for name in ("reason", "run", "wall_time", "status"):
+            if name in rec:
+                ds[name][idx] = rec[name]
+    return ds

@@ -109,7 +109,8 @@ def fmu_variables(spec: FMUSpec) -> dict[str, Var]:
     for i, (control, size, time) in enumerate(spec.steps):
         v[spec.step_name(i)] = Var(("sample",), units="deg", description=(
             f"size of the {control} step at {time:g} s"))
-    v["mu"] = Var(description="advance ratio V / (Omega R)")
+    if "mu" not in spec.axes and "mu" not in spec.parameters:
+        v["mu"] = Var(description="advance ratio V / (Omega R)")
     for name in spec.outputs:
         var = I.BY_NAME[name]
         v[name] = Var(("time",), units=var.unit or "1", description=var.description)
