@@ -1,7 +1,9 @@
 """Benchmark: accuracy against azimuth step, real-time factors native and through the FMU,
-FMU start-up, trim and linearisation times. Prints a table and writes JSON.
+FMU start-up, trim and linearisation times, sweep throughput on 1 and 2 dask workers and
+dask's per-point overhead. Prints a table and writes JSON.
 
     python -m heli_fmu.bench [--fmu dist/Helicopter.fmu] [--output bench.json] [--quick]
+                             [--sweep-only | --no-sweep]
 
 A benchmark, not a test: it measures this machine as it is (medians of repeats), and no
 test asserts a wall-clock time. The case is the paper's hover 1 deg collective step.
@@ -178,7 +180,67 @@ def trim_and_linearize(repeats=5):
     return {"trim_s": t_trim, "linearize_s": t_lin, "inflow": "dynamic", "mu": 0.0}
 
 
-def run(fmu=None, quick=False) -> dict:
+SWEEP_SPEC = """
+inflow = ["drees", "dynamic"]
+[axes]
+mu = {{ start = 0.0, stop = 0.35, num = {n} }}
+[compute]
+eigenvalues = true
+"""
+
+
+def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
+    """Envelope sweep throughput (trim + power + eigenvalues, 2 inflow models x mu) on a
+    LocalCluster of 1 and 2 worker processes, and the per-point overhead of dask and the
+    driver (store, continuation) against the same tasks run one after the other in this
+    process. Workers load their kernels before the timing; medians of ``repeats`` sweeps
+    into fresh folders. ``overhead_vs_bare``: (1-worker wall time per point - in-process
+    time per point) / in-process time per point; ``overhead_vs_task``: the same against
+    the tasks' own compute time as the workers measured it."""
+    from .sweep import engine
+    from .sweep.spec import load_spec
+    from .sweep.store import open_results
+    from .sweep.tasks import run_point, warm
+    out: dict = {"points": 2 * points_per_inflow, "repeats": repeats,
+                 "compute": "trim, power, eigenvalues",
+                 "load_average_before": list(os.getloadavg())}
+    with tempfile.TemporaryDirectory(prefix="heli_fmu_bench_sweep_") as tmp:
+        path = Path(tmp) / "spec.toml"
+        path.write_text(SWEEP_SPEC.format(n=points_per_inflow))
+        spec = load_spec(path)
+        warm(spec.inflows)
+
+        def bare():
+            tasks = engine.NativeTasks(spec)
+            for flat in engine.order(spec, list(range(spec.size))):
+                tasks.finished(run_point(tasks.task(flat)))
+        out["bare_s_per_point"] = _median_time(bare, repeats) / spec.size
+        runs = 0
+        for n in workers:
+            rates, task_s = [], []
+            with engine.client_for(workers=n) as client:
+                client.wait_for_workers(n, timeout=300)
+                client.run(warm, spec.inflows)
+                for _ in range(repeats):
+                    runs += 1
+                    folder = Path(tmp) / f"run{runs}"
+                    report = engine.run(spec, folder, client=client, quiet=True, plots=False)
+                    rates.append(report.rate)
+                    task_s.append(float(open_results(folder)["wall_time"].mean()))
+            out[f"workers_{n}"] = {"points_per_s": statistics.median(rates),
+                                   "points_per_s_all": rates,
+                                   "task_s_per_point": statistics.median(task_s)}
+    one = out.get("workers_1")
+    if one:
+        per_point = 1.0 / one["points_per_s"]
+        out["overhead_vs_bare"] = per_point / out["bare_s_per_point"] - 1.0
+        out["overhead_vs_task"] = per_point / one["task_s_per_point"] - 1.0
+    if one and "workers_2" in out:
+        out["speedup_2_over_1"] = out["workers_2"]["points_per_s"] / one["points_per_s"]
+    return out
+
+
+def run(fmu=None, quick=False, sweep=False) -> dict:
     dur_acc, dur_rtf, rep = (1.0, 1.0, 1) if quick else (5.0, 10.0, 3)
     cands = (10.0, 5.0, 1.0) if quick else CANDIDATE_STEPS_DEG
     result = {"machine": {"platform": platform.platform(), "processor": platform.processor(),
@@ -192,6 +254,8 @@ def run(fmu=None, quick=False) -> dict:
         result["native"][label] = {"azimuth_step_deg": step,
                                    **native_rtf(step, dur_rtf, rep, inflows)}
     result["trim_and_linearize"] = trim_and_linearize(1 if quick else 5)
+    if sweep:
+        result["sweep"] = sweep_throughput(4 if quick else 16, 1 if quick else 3)
     if fmu is not None:
         result["fmu"] = {}
         for label, step in (("coarsest", coarse), ("paper_0.5deg", PAPER_STEP_DEG)):
@@ -242,6 +306,18 @@ def format_table(r: dict) -> str:
     t = r["trim_and_linearize"]
     lines += ["", f"one trim: {t['trim_s']:.3f} s   one linearisation: {t['linearize_s']:.3f} s "
               f"({t['inflow']}, hover)"]
+    if "sweep" in r:
+        s = r["sweep"]
+        rows = [f"{k.split('_')[1]} worker(s) {v['points_per_s']:.2f} points/s"
+                for k, v in s.items() if k.startswith("workers_")]
+        lines.append(f"sweep ({s['points']} points: {s['compute']}): " + ", ".join(rows)
+                     + (f"; 2 workers / 1 worker {s['speedup_2_over_1']:.2f}"
+                        if "speedup_2_over_1" in s else ""))
+        if "overhead_vs_bare" in s:
+            lines.append(f"  per point: in-process {s['bare_s_per_point'] * 1e3:.1f} ms; "
+                         f"dask + driver overhead on 1 worker "
+                         f"{100 * s['overhead_vs_bare']:.1f} % of it "
+                         f"({100 * s['overhead_vs_task']:.1f} % of the task time)")
     if "fmu_startup" in r:
         s = r["fmu_startup"]
         lines.append(f"FMU instantiate + trim, fresh process: first run {s['first_run_s']:.2f} s "
@@ -255,11 +331,20 @@ def main(argv=None) -> int:
     ap.add_argument("--fmu", help="FMU to benchmark too (e.g. dist/Helicopter.fmu)")
     ap.add_argument("--output", default="bench.json", help="JSON file (default bench.json)")
     ap.add_argument("--quick", action="store_true", help="tiny case, to check the benchmark runs")
+    ap.add_argument("--sweep-only", action="store_true",
+                    help="only the sweep throughput and dask overhead")
+    ap.add_argument("--no-sweep", action="store_true", help="leave out the sweep benchmark")
     args = ap.parse_args(argv)
     if args.fmu and not Path(args.fmu).is_file():
         print(f"bench: error: no FMU at {args.fmu} (run python build_fmu.py)", file=sys.stderr)
         return 2
-    r = run(args.fmu, args.quick)
+    if args.sweep_only:
+        r = {"sweep": sweep_throughput(4 if args.quick else 16, 1 if args.quick else 3)}
+        Path(args.output).write_text(json.dumps(r, indent=2))
+        print(json.dumps(r["sweep"], indent=2))
+        print(f"\nwrote {args.output}")
+        return 0
+    r = run(args.fmu, args.quick, sweep=not args.no_sweep)
     Path(args.output).write_text(json.dumps(r, indent=2))
     print(format_table(r))
     print(f"\nwrote {args.output}")

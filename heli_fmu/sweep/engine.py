@@ -2,10 +2,10 @@
 each: the model and pythonfmu hold the GIL) by default, or an existing cluster by its
 scheduler address. The driver (this process) owns the store; workers only compute.
 
-Ordering and trim continuation: the points of each inflow model are taken in grid order
-with the first axis varying fastest (e.g. along mu, line by line). The driver keeps at
-most ``2 x (worker threads)`` points in flight and submits the next one when one
-finishes, so each worker always has a point queued. A point is given, when it is
+Ordering and trim continuation: points are submitted as a wave along the first axis
+(every line of the grid takes its first point, then every line its second..., see
+``order``). The driver keeps at most ``2 x (worker threads)`` points in flight and
+submits the next one when one finishes, so each worker always has a point queued. A point is given, when it is
 submitted, the trim of the nearest point (Euclidean distance in grid indices, same
 inflow model, at most one step away along every axis) that has finished with a trim,
 in this run or an earlier one (none: the momentum-theory guess); on a
@@ -115,12 +115,15 @@ class Continuation:
 
 
 def order(spec: SweepSpec, flats: list[int]) -> list[int]:
-    """Points of each inflow model in grid order, first axis fastest (Fortran order over
-    the axes), inflow models one after the other."""
+    """Submission order: a wave along the first axis. Every line of the grid (an inflow
+    model and a combination of the other axes' values) takes its first point, then
+    every line its second, and so on; when there are at least as many lines as points
+    in flight, a point's predecessor on its line has been submitted that many points
+    earlier and has usually finished, so it can seed the trim."""
     shape = spec.shape
     def key(f):
         idx = np.unravel_index(f, shape)
-        return (idx[0], *reversed(idx[1:]))
+        return (*idx[1:2], idx[0], *idx[2:])
     return sorted(flats, key=key)
 
 
@@ -132,8 +135,9 @@ def _progress(total: int, quiet: bool, initial: int = 0):
 
 def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
         scheduler: str | None = None, quiet: bool = False, client=None,
-        fmu: str | Path | None = None, log=None) -> SweepReport:
-    """Run (or resume) a sweep into ``output``; returns counts and timings."""
+        fmu: str | Path | None = None, log=None, plots: bool = True) -> SweepReport:
+    """Run (or resume) a sweep into ``output``; returns counts and timings (``wall_s``:
+    from the first submission to the last point recorded)."""
     from .plots import write_plots
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
     store = Store(output, spec).open()
@@ -163,35 +167,46 @@ def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
         report.counts = {s: int(np.sum(codes == i)) for i, s in enumerate(STATUS)}
     finally:
         store.close()
-    if not isinstance(spec, FMUSpec):
+    if plots and not isinstance(spec, FMUSpec):
         write_plots(store.dataset(), spec, Path(output) / "plots")
     return report
 
 
+class NativeTasks:
+    """The task of each point of a native sweep, with the continuation seed known when
+    it is made; ``finished`` adds a point's trim to the seeds."""
+
+    def __init__(self, spec: SweepSpec, store: Store | None = None):
+        self.spec = spec
+        self.points = spec.points()
+        self.cont = Continuation(spec)
+        if store is not None:
+            self.cont.from_store(store)
+        self.compute = {"power": spec.power, "eigenvalues": spec.eigenvalues,
+                        "perturbation_scale": spec.perturbation_scale,
+                        "step_response": spec.step_response}
+
+    def task(self, flat: int) -> dict:
+        p = self.points[flat]
+        seed_index, seed = self.cont.nearest(flat)
+        return {"index": flat, "helicopter": self.spec.helicopter, "inflow": p.inflow,
+                "mu": p.mu, "turn_rate": p.turn_rate, "parameters": p.parameters,
+                "compute": self.compute, "seed": seed, "seed_index": seed_index}
+
+    def finished(self, rec: dict) -> None:
+        if rec.get("seed") is not None:
+            self.cont.add(int(rec["index"]), rec["seed"])
+
+
 def _native_submitter(client, spec: SweepSpec, store: Store):
     from .tasks import run_point
-    points = spec.points()
-    cont = Continuation(spec)
-    cont.from_store(store)
-    compute = {"power": spec.power, "eigenvalues": spec.eigenvalues,
-               "perturbation_scale": spec.perturbation_scale,
-               "step_response": spec.step_response}
-    heli = spec.helicopter
+    tasks = NativeTasks(spec, store)
 
     def submit(flat: int):
-        p = points[flat]
-        seed_index, seed = cont.nearest(flat)
-        task = {"index": flat, "helicopter": heli, "inflow": p.inflow, "mu": p.mu,
-                "turn_rate": p.turn_rate, "parameters": p.parameters, "compute": compute,
-                "seed": seed, "seed_index": seed_index}
-        return client.submit(run_point, task, pure=False, key=f"point-{flat}-{os.getpid()}"
-                             f"-{store.run}")
+        return client.submit(run_point, tasks.task(flat), pure=False,
+                             key=f"point-{flat}-{os.getpid()}-{store.run}")
 
-    def finished(rec: dict) -> None:
-        if rec.get("seed") is not None:
-            cont.add(int(rec["index"]), rec["seed"])
-
-    submit.finished = finished
+    submit.finished = tasks.finished
     return submit
 
 

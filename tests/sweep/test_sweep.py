@@ -339,3 +339,20 @@ def test_axes_resolve_to_si(write_spec):
     assert p.parameters["tail_rotor.hub_x"] == pytest.approx(heli.tail_rotor.hub_x - 0.1)
     assert p.parameters["main_rotor.twist"] == pytest.approx(math.radians(-8.0))
     assert C.INFLOW_MODELS.index(p.inflow) == 1
+
+
+def test_bench_sweep_reports_throughput_and_overhead(compiled):
+    """The benchmark's sweep part runs and reports every quantity (no timing asserted)."""
+    from heli_fmu import bench
+    r = bench.sweep_throughput(points_per_inflow=2, repeats=1, workers=(1,))
+    assert r["points"] == 4
+    assert r["workers_1"]["points_per_s"] > 0 and r["workers_1"]["task_s_per_point"] > 0
+    assert r["bare_s_per_point"] > 0
+    assert math.isfinite(r["overhead_vs_bare"]) and math.isfinite(r["overhead_vs_task"])
+    assert "sweep (4 points" in bench.format_table({**_table_stub(), "sweep": r})
+
+
+def _table_stub():
+    return {"machine": {"platform": "p", "cpus": 2, "python": "3"}, "case": "c",
+            "accuracy": {}, "native": {},
+            "trim_and_linearize": {"trim_s": 0.1, "linearize_s": 0.1, "inflow": "dynamic"}}
