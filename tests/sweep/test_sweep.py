@@ -222,6 +222,36 @@ def test_failing_point_is_recorded_and_not_fatal(client, write_spec, tmp_path):
     assert (tmp_path / "out" / "plots" / "failures.png").exists()
 
 
+def test_step_response_equals_native_simulation(client, write_spec, tmp_path):
+    from heli_fmu.simulate import Step
+    spec = load_spec(write_spec("""
+        inflow = "dynamic"
+        [axes]
+        mu = [0.1]
+        turn_rate_deg_s = [0.0, 3.0]
+        [compute.step_response]
+        control = "theta_1s"
+        size_deg = 0.5
+        time = 0.1
+        duration = 0.4
+        output_interval = 0.05
+    """))
+    engine.run(spec, tmp_path / "out", client=client, quiet=True, plots=False)
+    ds = open_results(tmp_path / "out")
+    np.testing.assert_allclose(ds["time"].values, np.arange(9) * 0.05)
+    assert ds["step_q"].attrs["units"] == "rad/s"
+    for rate in (0.0, 3.0):
+        model, op = serial_trim("dynamic", 0.1, math.radians(rate))
+        run = model.simulate(op, 0.4, 0.5, "rk4", [Step("theta_1s", math.radians(0.5), 0.1)],
+                             output_interval=0.05)
+        point = ds.sel(inflow="dynamic", mu=0.1, turn_rate_deg_s=rate)
+        assert int(point["status"]) == OK
+        for name in C.BODY_STATES:
+            np.testing.assert_allclose(point[f"step_{name}"].values, run[name], rtol=0,
+                                       atol=1e-6, err_msg=f"{name} at {rate} deg/s")
+        assert abs(float(point["step_q"][-1]) - float(point["step_q"][2])) > 1e-3
+
+
 def test_fmu_sweep_equals_direct_fmu_runs(client, fmu, write_spec, tmp_path):
     from heli_fmu.fmu.harness import Case, run_fmu
     from heli_fmu.simulate import Step
