@@ -329,6 +329,7 @@ class SweepSpec:
     text: str = ""
     kind: str = "sweep"
     resolved: dict = field(default_factory=dict, repr=False)   # axis index tuple -> dict
+    point_list: list | None = field(default=None, repr=False)   # FMU runs, once resolved
 
     @property
     def dims(self) -> tuple[str, ...]:
@@ -534,15 +535,20 @@ class FMUSpec(SweepSpec):
         return f"step_{control}" if len(same) == 1 else f"step_{control}_{same.index(i) + 1}"
 
     def points(self) -> list[Point]:
+        """Every run (grid point and sample), in the order of the flat index; resolved
+        (and so checked) once, when the spec is loaded."""
+        if self.point_list is not None:
+            return self.point_list
         out = []
         names = list(self.axes) + list(self.parameters)
         for idx in itertools.product(*(range(n) for n in self.shape)):
             k = idx[-1]
             values = [self.axes[n][i] for n, i in zip(self.axes, idx[1:-1])]
-            values += [self.draws[n][k] for n in self.parameters]
-            r = _resolve(names, values, self.helicopter, where="")
+            values += [float(self.draws[n][k]) for n in self.parameters]
+            r = _resolve(names, values, self.helicopter, where="parameters.")
             out.append(Point(idx, self.inflows[idx[0]], r["mu"], r["turn_rate"],
                              r["parameters"]))
+        self.point_list = out
         return out
 
     def step_sizes(self, k: int) -> list[list]:
@@ -606,8 +612,11 @@ def load_fmu_spec(path: str | Path) -> FMUSpec:
     _draw(spec)
     spec.resolve_all()
     for k in range(spec.samples):            # the drawn set, alone (its errors name it)
-        values = [spec.draws[p][k] for p in spec.parameters]
+        values = [float(spec.draws[p][k]) for p in spec.parameters]
         _resolve(list(spec.parameters), values, spec.helicopter, where="parameters.")
+    if spec.size > MAX_POINTS:
+        raise SpecError(f"samples: {spec.size} runs is more than {MAX_POINTS}")
+    spec.points()                            # every run, with the axes
     return spec
 
 
