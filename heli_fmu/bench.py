@@ -194,9 +194,10 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
     LocalCluster of 1 and 2 worker processes, and the per-point overhead of dask and the
     driver (store, continuation) against the same tasks run one after the other in this
     process. Workers load their kernels before the timing; medians of ``repeats`` sweeps
-    into fresh folders. ``overhead_vs_bare``: (1-worker wall time per point - in-process
-    time per point) / in-process time per point; ``overhead_vs_task``: the same against
-    the tasks' own compute time as the workers measured it."""
+    into fresh folders. ``overhead_vs_bare``: median over repeats of (1-worker wall time
+    per point - in-process time per point) / in-process time per point, each in-process
+    run just before its sweep (the same load); ``overhead_vs_task``: the same against the
+    tasks' own compute time as the worker measured it."""
     from .sweep import engine
     from .sweep.spec import load_spec
     from .sweep.store import open_results
@@ -212,31 +213,40 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
 
         def bare():
             tasks = engine.NativeTasks(spec)
+            t0 = time.perf_counter()
             for flat in engine.order(spec, list(range(spec.size))):
                 tasks.finished(run_point(tasks.task(flat)))
-        out["bare_s_per_point"] = _median_time(bare, repeats) / spec.size
+            return (time.perf_counter() - t0) / spec.size
         runs = 0
+        bare_s, ratio_bare, ratio_task = [], [], []
         for n in workers:
             rates, task_s = [], []
             with engine.client_for(workers=n) as client:
                 client.wait_for_workers(n, timeout=300)
                 client.run(warm, spec.inflows)
                 for _ in range(repeats):
+                    if n == 1:            # interleaved: the same load for both
+                        bare_s.append(bare())
                     runs += 1
                     folder = Path(tmp) / f"run{runs}"
                     report = engine.run(spec, folder, client=client, quiet=True, plots=False)
                     rates.append(report.rate)
                     task_s.append(float(open_results(folder)["wall_time"].mean()))
+                    if n == 1:
+                        ratio_bare.append(1.0 / report.rate / bare_s[-1] - 1.0)
+                        ratio_task.append(1.0 / report.rate / task_s[-1] - 1.0)
             out[f"workers_{n}"] = {"points_per_s": statistics.median(rates),
                                    "points_per_s_all": rates,
                                    "task_s_per_point": statistics.median(task_s)}
-    one = out.get("workers_1")
-    if one:
-        per_point = 1.0 / one["points_per_s"]
-        out["overhead_vs_bare"] = per_point / out["bare_s_per_point"] - 1.0
-        out["overhead_vs_task"] = per_point / one["task_s_per_point"] - 1.0
-    if one and "workers_2" in out:
-        out["speedup_2_over_1"] = out["workers_2"]["points_per_s"] / one["points_per_s"]
+    out["load_average_after"] = list(os.getloadavg())
+    if bare_s:
+        out["bare_s_per_point"] = statistics.median(bare_s)
+        out["overhead_vs_bare"] = statistics.median(ratio_bare)
+        out["overhead_vs_task"] = statistics.median(ratio_task)
+        out["overhead_vs_bare_all"] = ratio_bare
+    if "workers_1" in out and "workers_2" in out:
+        out["speedup_2_over_1"] = (out["workers_2"]["points_per_s"]
+                                   / out["workers_1"]["points_per_s"])
     return out
 
 
