@@ -386,3 +386,10 @@ def _table_stub():
     return {"machine": {"platform": "p", "cpus": 2, "python": "3"}, "case": "c",
             "accuracy": {}, "native": {},
             "trim_and_linearize": {"trim_s": 0.1, "linearize_s": 0.1, "inflow": "dynamic"}}
+
+
+@pytest.mark.parametrize("name", ["envelope.toml", "monte_carlo.toml"])
+def test_documented_example_specs_load(name):
+    path = ROOT / "docs" / "examples" / name
+    spec = load_fmu_spec(path) if name == "monte_carlo.toml" else load_spec(path)
+    assert spec.size == len(spec.points()) > 1
