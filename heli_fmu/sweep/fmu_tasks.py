@@ -25,7 +25,7 @@ import numpy as np
 
 from ..fmu import fmu_worker
 from ..fmu import interface as I
-from .variables import DIVERGED, ERROR, OK
+from .variables import DIVERGED, ERROR, NO_TRIM, OK
 
 PLUGIN_PREFIX = "heli-fmu-sweep-fmu-"
 
@@ -47,6 +47,8 @@ class FMUSession(WorkerPlugin):
         self.log: list = []
         self.instantiations = 0
         self.runs = 0
+        self.fatal_runs = 0           # runs that ended in fmi2Fatal (instance freed)
+        self.last_fatal = False
 
     def setup(self, worker=None):
         from fmpy import extract, read_model_description
@@ -104,9 +106,11 @@ class FMUSession(WorkerPlugin):
         except FMICallException as exc:
             error = fmu_worker._reason(self.log) or str(exc)
             self._free()              # after fmi2Fatal only freeing is allowed
+            self.fatal_runs += 1
         except Exception:
             self._free()
             raise
+        self.last_fatal = self.fmu is None
         reached = float(result["time"][-1]) if result is not None else 0.0
         if error is None and reached < float(case["duration"]) - 1e-9:
             error = f"the FMU stopped at t = {reached:g} s: " + (
@@ -133,8 +137,13 @@ def run_fmu_point(task: dict) -> dict:
             for name in I.CALCULATED_PARAMETERS:
                 out["values"][name] = float(res[name][0])
         if run["error"]:
-            out["status"] = DIVERGED if res is not None else ERROR
             out["reason"] = " ".join(run["error"].split())
+            if res is not None:
+                out["status"] = DIVERGED          # stopped early: a Discard
+            elif "cannot trim" in out["reason"]:
+                out["status"] = NO_TRIM           # the FMU's initialisation refused to trim
+            else:
+                out["status"] = ERROR
     except Exception as exc:  # noqa: BLE001 - a failing run is a result
         out["status"] = ERROR
         out["reason"] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"

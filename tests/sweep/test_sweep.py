@@ -298,6 +298,40 @@ def test_fmu_sweep_equals_direct_fmu_runs(client, fmu, write_spec, tmp_path):
     assert np.array_equal(load_fmu_spec(tmp_path / "spec.toml").draws["body.mass"], masses)
 
 
+def test_fmu_run_that_cannot_trim_is_recorded_and_the_next_runs_go_on(client, fmu, write_spec,
+                                                                      tmp_path):
+    spec = load_fmu_spec(write_spec("""
+        inflow = "drees"
+        samples = 2
+        duration = 0.1
+        comm_step = 0.05
+        outputs = ["u"]
+        [axes]
+        mass = [30000.0, 4500.0]
+        mu = [0.1]
+    """))
+    report = engine.run(spec, tmp_path / "out", client=client, quiet=True, fmu=fmu)
+    assert report.counts["no_trim"] == 2 and report.counts["ok"] == 2
+    ds = open_results(tmp_path / "out")
+    bad = ds.sel(inflow="drees", mass=30000.0, mu=0.1)
+    assert list(bad["status"].values) == [NO_TRIM, NO_TRIM]
+    assert all("cannot trim" in str(r) for r in bad["reason"].values)
+    good = ds.sel(inflow="drees", mass=4500.0, mu=0.1)
+    assert list(good["status"].values) == [OK, OK]
+    _, op = serial_trim("drees", 0.1)
+    assert abs(float(good["trim_theta_0"][0]) - op.controls[0]) < TRIM_AGREEMENT
+    # a worker makes a new instance after each run that ended in fmi2Fatal (when it has
+    # another run), and otherwise keeps its one instance
+    counts = client.run(lambda dask_worker: next(
+        (p.instantiations, p.runs, p.fatal_runs, p.last_fatal)
+        for n, p in dask_worker.plugins.items() if n.startswith("heli-fmu-sweep-fmu-")))
+    assert sum(c[1] for c in counts.values()) == 4
+    assert sum(c[2] for c in counts.values()) == 2
+    for inst, runs, fatal, last in counts.values():
+        if runs:
+            assert inst == 1 + fatal - last
+
+
 BAD_SPECS = [
     ("[axes]\nspeed = [0.1]", "axes.speed"),
     ("[axes]\n\"main_rotor.radiu\" = [8.0]", "axes.main_rotor.radiu"),
