@@ -52,8 +52,6 @@ from ..trim import FlightCondition
 
 KNOT = 1852.0 / 3600.0            # m/s
 FOOT = 0.3048                     # m
-MAX_MU = 0.5                      # FlightCondition's range
-MAX_TURN_RATE = 1.0               # rad/s, FlightCondition's range
 #: ISA troposphere (ICAO Doc 7488): sea-level density, lapse rate, exponent g/(R L) - 1
 ISA_RHO0, ISA_T0, ISA_LAPSE, ISA_EXPONENT = 1.225, 288.15, 0.0065, 4.25588
 DENSITY_ALTITUDE_RANGE = (-1000.0, 11000.0)   # m
@@ -242,18 +240,15 @@ def _resolve(names, values, heli: Helicopter, where: str = "axes.") -> dict:
     for name, v in zip(names, values):
         key = f"{where}{name}"
         if name == "mu":
-            if not 0.0 <= v <= MAX_MU:
-                raise SpecError(f"{key}: advance ratio must be in [0, {MAX_MU}], got {v!r}")
+            _condition(key, mu=v)
             mu = v
         elif name == "airspeed_kt":
             if v < 0:
                 raise SpecError(f"{key}: airspeed must be >= 0 kt, got {v!r}")
             airspeed = v * KNOT
         elif name == "turn_rate_deg_s":
-            if abs(math.radians(v)) > MAX_TURN_RATE:
-                raise SpecError(f"{key}: turn rate must be within +-"
-                                f"{math.degrees(MAX_TURN_RATE):.1f} deg/s, got {v!r}")
             turn_rate = math.radians(v)
+            _condition(key, turn_rate=turn_rate)
         elif name in ("density_altitude", "density_altitude_ft"):
             h = v * (FOOT if name.endswith("_ft") else 1.0)
             lo, hi = DENSITY_ALTITUDE_RANGE
@@ -278,10 +273,16 @@ def _resolve(names, values, heli: Helicopter, where: str = "axes.") -> dict:
     tip_speed = h.main_rotor.tip_speed
     if airspeed is not None:
         mu = airspeed / tip_speed
-        if mu > MAX_MU:
-            raise SpecError(f"{where}airspeed_kt: {airspeed / KNOT:g} kt is advance ratio "
-                            f"{mu:.3f} > {MAX_MU}")
+        _condition(f"{where}airspeed_kt", f"{airspeed / KNOT:g} kt: ", mu=mu)
     return {"mu": 0.0 if mu is None else mu, "turn_rate": turn_rate, "parameters": params}
+
+
+def _condition(key: str, prefix: str = "", **kw) -> None:
+    """The flight condition's own range check (trim.FlightCondition), naming the key."""
+    try:
+        FlightCondition(**kw)
+    except ValueError as exc:
+        raise SpecError(f"{key}: {prefix}{exc}") from None
 
 
 def getattr_dotted(heli: Helicopter, name: str) -> float:
