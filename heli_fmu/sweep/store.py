@@ -8,8 +8,8 @@ spec's units, ``units`` and ``description`` attributes on every variable, and ``
 
 Writing: every finished point is appended at once to a journal (``DIR/points.jsonl``,
 one JSON line, exact floats) and the Zarr arrays are rewritten from memory every
-``FLUSH_SECONDS`` and at the end, ``status`` last, then the journal is emptied. Zarr
-writes each chunk atomically (temporary file and rename), so a kill at any time leaves
+``FLUSH_SECONDS`` and at the end, ``status`` last, then the journal is emptied. The store
+is created whole (a temporary folder, renamed) and Zarr writes each chunk atomically (temporary file and rename), so a kill at any time leaves
 the arrays as of the last flush plus the journal; opening the store replays the journal
 (the last, torn line of a killed run is ignored). A point is done when its status is not
 ``missing``: failed points are done too (their reason is the result).
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import time
 from pathlib import Path
 
@@ -105,7 +106,10 @@ class Store:
             if da.size > MAX_CHUNK:
                 chunks[0] = 1
             encoding[name] = {"chunks": tuple(chunks)}
-        ds.to_zarr(str(self.path), mode="w", encoding=encoding, consolidated=False)
+        tmp = self.path.with_name(self.path.name + ".partial")
+        shutil.rmtree(tmp, ignore_errors=True)
+        ds.to_zarr(str(tmp), mode="w", encoding=encoding, consolidated=False)
+        os.rename(tmp, self.path)             # a store exists whole or not at all
         self.data = {n: ds[n].values.copy() for n in self.vars}
         self.run = 1
 
