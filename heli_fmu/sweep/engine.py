@@ -2,21 +2,24 @@
 each: the model and pythonfmu hold the GIL) by default, or an existing cluster by its
 scheduler address. The driver (this process) owns the store; workers only compute.
 
-Ordering and trim continuation: points are submitted as a wave along the first axis
-(every line of the grid takes its first point, then every line its second..., see
-``order``). The driver keeps at most ``2 x (worker threads)`` points in flight and
-submits the next one when one finishes, so each worker always has a point queued. A point is given, when it is
-submitted, the trim of the nearest point (Euclidean distance in grid indices, same
-inflow model, at most one step away along every axis) that has finished with a trim,
-in this run or an earlier one (none: the momentum-theory guess); on a
-cluster that is the nearest point finished by then, so which neighbour seeds which point
-depends on timing, not the result (the trim is the same to its tolerance). A seeded trim
-that fails is tried again from the momentum-theory guess.
+Ordering and trim continuation: points are queued as a wave along the first axis (every
+line of the grid takes its first point, then every line its second..., see ``order``).
+A point is given, when it is submitted, the trim of the nearest point (Euclidean
+distance in grid indices, same inflow model, at most one step away along every axis)
+that has finished with a trim, in this run or an earlier one (none: the momentum-theory
+guess). The driver keeps up to ``2 x (worker threads)`` points in flight; it submits
+first the queued points that have such a finished neighbour, and a point without one
+only while fewer points than threads are in flight (see ``_drive``). On a cluster which
+neighbour seeds which point therefore depends on timing, not the result (the trim is
+the same to its tolerance); ``trim_start`` records it. A seeded trim that fails is tried
+again from the momentum-theory guess.
 """
 
 from __future__ import annotations
 
+import collections
 import contextlib
+import itertools
 import logging
 import os
 import sys
@@ -31,6 +34,8 @@ from .store import Store
 from .variables import ERROR, OK, STATUS
 
 IN_FLIGHT_PER_THREAD = 2
+#: how many pending points the driver looks through for one that has a finished neighbour
+SCAN = 64
 HOST = "127.0.0.1"
 
 
@@ -207,24 +212,49 @@ def _native_submitter(client, spec: SweepSpec, store: Store):
                              key=f"point-{flat}-{os.getpid()}-{store.run}")
 
     submit.finished = tasks.finished
+    submit.has_seed = lambda flat: tasks.cont.nearest(flat)[0] is not None
     return submit
 
 
 def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
-    """Keep 2 x threads points in flight; record each as it finishes."""
+    """Submit the points in ``queue`` order, keep up to 2 x threads in flight and record
+    each as it finishes. With continuation (``submit.has_seed``), the next point is the
+    first of the next ``SCAN`` pending ones that has a finished neighbour to start from;
+    when none has, a point without one is submitted only while fewer points than worker
+    threads are in flight (so no worker idles), else the driver waits for the next
+    point to finish."""
     from distributed import as_completed
-    window = IN_FLIGHT_PER_THREAD * _threads(client)
-    pending = list(queue)
-    pending.reverse()
-    ac = as_completed()
-    flat_of = {}
-    for _ in range(min(window, len(pending))):
-        f = pending.pop()
-        fut = submit(f)
-        flat_of[fut.key] = f
-        ac.add(fut)
-    done = 0
+    threads = _threads(client)
+    window = IN_FLIGHT_PER_THREAD * threads
+    has_seed = getattr(submit, "has_seed", None)
     finished = getattr(submit, "finished", None)
+    pending = collections.deque(queue)
+    ac = as_completed()
+    flat_of: dict = {}
+
+    def pick():
+        if not pending:
+            return None
+        if has_seed is not None:
+            for i, f in enumerate(itertools.islice(pending, SCAN)):
+                if has_seed(f):
+                    del pending[i]
+                    return f
+            if len(flat_of) >= threads:
+                return None
+        return pending.popleft()
+
+    def fill():
+        while len(flat_of) < window:
+            f = pick()
+            if f is None:
+                return
+            fut = submit(f)
+            flat_of[fut.key] = f
+            ac.add(fut)
+
+    fill()
+    done = 0
     with _progress(len(queue), quiet) as bar:
         for fut in ac:
             flat = flat_of.pop(fut.key)
@@ -240,9 +270,5 @@ def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
             store.record(rec)
             done += 1
             bar.update(1)
-            if pending:
-                f = pending.pop()
-                nxt = submit(f)
-                flat_of[nxt.key] = f
-                ac.add(nxt)
+            fill()
     return done
