@@ -7,9 +7,9 @@ line of the grid takes its first point, then every line its second..., see ``ord
 A point is given, when it is submitted, the trim of the nearest point (Euclidean
 distance in grid indices, same inflow model, at most one step away along every axis)
 that has finished with a trim, in this run or an earlier one (none: the momentum-theory
-guess). The driver keeps up to ``2 x (worker threads)`` points in flight; it submits
-first the queued points that have such a finished neighbour, and a point without one
-only while fewer points than threads are in flight (see ``_drive``). On a cluster which
+guess). The driver keeps up to ``2 x (worker threads)`` points in flight; a queued point
+whose neighbour is being computed waits for it, unless a worker would idle (see
+``_drive``). On a cluster which
 neighbour seeds which point therefore depends on timing, not the result (the trim is
 the same to its tolerance); ``trim_start`` records it. A seeded trim that fails is tried
 again from the momentum-theory guess.
@@ -76,30 +76,44 @@ def _threads(client) -> int:
 
 
 class Continuation:
-    """Finished trims by grid index, per inflow model, and the nearest one to a point."""
+    """Finished trims by grid index, and the nearest finished neighbour of a point: the
+    same inflow model, at most one step away along every axis, nearest first (then in a
+    fixed order of the offsets)."""
 
     def __init__(self, spec: SweepSpec):
         self.shape = spec.shape
-        self.index: dict[int, list] = {}
+        n = len(self.shape) - 1
+        offsets = [o for o in itertools.product((-1, 0, 1), repeat=n) if any(o)]
+        self.offsets = sorted(offsets, key=lambda o: (sum(x * x for x in o), o))
+        self.done: dict[tuple, int] = {}
         self.seeds: dict[int, dict] = {}
 
-    def add(self, flat: int, seed: dict) -> None:
+    def _neighbours(self, flat: int):
         idx = np.unravel_index(flat, self.shape)
-        self.index.setdefault(int(idx[0]), []).append((flat, np.array(idx[1:], float)))
+        for o in self.offsets:
+            key = (int(idx[0]), *(int(i) + d for i, d in zip(idx[1:], o)))
+            if all(0 <= k < n for k, n in zip(key[1:], self.shape[1:])):
+                yield key
+
+    def key(self, flat: int) -> tuple:
+        return tuple(int(i) for i in np.unravel_index(flat, self.shape))
+
+    def add(self, flat: int, seed: dict) -> None:
+        self.done[self.key(flat)] = flat
         self.seeds[flat] = seed
 
     def nearest(self, flat: int):
-        idx = np.unravel_index(flat, self.shape)
-        done = self.index.get(int(idx[0]))
-        if not done:
-            return None, None
-        here = np.array(idx[1:], float)
-        near = [(float(np.sum((g - here) ** 2)), f) for f, g in done
-                if np.all(np.abs(g - here) <= 1.0)]
-        if not near:
-            return None, None
-        best = min(near)[1]
-        return best, self.seeds[best]
+        """(flat index, seed) of the nearest finished neighbour, or (None, None)."""
+        for key in self._neighbours(flat):
+            f = self.done.get(key)
+            if f is not None:
+                return f, self.seeds[f]
+        return None, None
+
+    def worth_waiting(self, flat: int, running: set) -> bool:
+        """No finished neighbour yet, but one is being computed."""
+        keys = {self.key(f) for f in running}
+        return any(k in keys for k in self._neighbours(flat))
 
     def from_store(self, store: Store) -> None:
         """Trims finished in earlier runs (their stored state and controls)."""
@@ -212,21 +226,21 @@ def _native_submitter(client, spec: SweepSpec, store: Store):
                              key=f"point-{flat}-{os.getpid()}-{store.run}")
 
     submit.finished = tasks.finished
-    submit.has_seed = lambda flat: tasks.cont.nearest(flat)[0] is not None
+    submit.continuation = tasks.cont
     return submit
 
 
 def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
     """Submit the points in ``queue`` order, keep up to 2 x threads in flight and record
-    each as it finishes. With continuation (``submit.has_seed``), the next point is the
-    first of the next ``SCAN`` pending ones that has a finished neighbour to start from;
-    when none has, a point without one is submitted only while fewer points than worker
-    threads are in flight (so no worker idles), else the driver waits for the next
-    point to finish."""
+    each as it finishes. With continuation (``submit.continuation``), the next point is
+    the first of the next ``SCAN`` pending ones that either has a finished neighbour to
+    start from or has no neighbour being computed (waiting would not give it one); a
+    point whose neighbour is being computed is submitted only while fewer points than
+    worker threads are in flight (so no worker idles), else it waits for a later one."""
     from distributed import as_completed
     threads = _threads(client)
     window = IN_FLIGHT_PER_THREAD * threads
-    has_seed = getattr(submit, "has_seed", None)
+    cont = getattr(submit, "continuation", None)
     finished = getattr(submit, "finished", None)
     pending = collections.deque(queue)
     ac = as_completed()
@@ -235,9 +249,10 @@ def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
     def pick():
         if not pending:
             return None
-        if has_seed is not None:
+        if cont is not None:
+            running = set(flat_of.values())
             for i, f in enumerate(itertools.islice(pending, SCAN)):
-                if has_seed(f):
+                if cont.nearest(f)[0] is not None or not cont.worth_waiting(f, running):
                     del pending[i]
                     return f
             if len(flat_of) >= threads:
