@@ -12,6 +12,7 @@ test asserts a wall-clock time. The case is the paper's hover 1 deg collective s
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -197,7 +198,9 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
     into fresh folders. ``overhead_vs_bare``: median over repeats of (1-worker wall time
     per point - in-process time per point) / in-process time per point, each in-process
     run just before its sweep (the same load); ``overhead_vs_task``: the same against the
-    tasks' own compute time as the worker measured it."""
+    tasks' own compute time as the worker measured it. The 1- and 2-worker clusters are
+    up together and each round runs the in-process loop, then the 1-worker and the
+    2-worker sweep; ``speedup_2_over_1`` is the median of the rounds' ratios."""
     from .sweep import engine
     from .sweep.spec import load_spec
     from .sweep.store import open_results
@@ -218,35 +221,44 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
                 tasks.finished(run_point(tasks.task(flat)))
             return (time.perf_counter() - t0) / spec.size
         runs = 0
-        bare_s, ratio_bare, ratio_task = [], [], []
-        for n in workers:
-            rates, task_s = [], []
-            with engine.client_for(workers=n) as client:
-                client.wait_for_workers(n, timeout=300)
-                client.run(warm, spec.inflows)
-                for _ in range(repeats):
-                    if n == 1:            # interleaved: the same load for both
-                        bare_s.append(bare())
+        bare_s, ratio_bare, ratio_task, speedups = [], [], [], []
+        rates = {n: [] for n in workers}
+        task_s = {n: [] for n in workers}
+        with contextlib.ExitStack() as stack:
+            clients = {}
+            for n in workers:
+                clients[n] = stack.enter_context(engine.client_for(workers=n))
+                clients[n].wait_for_workers(n, timeout=300)
+                clients[n].run(warm, spec.inflows)
+            for _ in range(repeats):      # interleaved: each round under the same load
+                if 1 in workers:
+                    bare_s.append(bare())
+                for n in workers:
                     runs += 1
                     folder = Path(tmp) / f"run{runs}"
-                    report = engine.run(spec, folder, client=client, quiet=True, plots=False)
-                    rates.append(report.rate)
-                    task_s.append(float(open_results(folder)["wall_time"].mean()))
-                    if n == 1:
-                        ratio_bare.append(1.0 / report.rate / bare_s[-1] - 1.0)
-                        ratio_task.append(1.0 / report.rate / task_s[-1] - 1.0)
-            out[f"workers_{n}"] = {"points_per_s": statistics.median(rates),
-                                   "points_per_s_all": rates,
-                                   "task_s_per_point": statistics.median(task_s)}
+                    report = engine.run(spec, folder, client=clients[n], quiet=True,
+                                        plots=False)
+                    rates[n].append(report.rate)
+                    task_s[n].append(float(open_results(folder)["wall_time"].mean()))
+                if 1 in workers:
+                    ratio_bare.append(1.0 / rates[1][-1] / bare_s[-1] - 1.0)
+                    ratio_task.append(1.0 / rates[1][-1] / task_s[1][-1] - 1.0)
+                if 1 in workers and 2 in workers:
+                    speedups.append(rates[2][-1] / rates[1][-1])
+        for n in workers:
+            out[f"workers_{n}"] = {"points_per_s": statistics.median(rates[n]),
+                                   "points_per_s_all": rates[n],
+                                   "task_s_per_point": statistics.median(task_s[n])}
     out["load_average_after"] = list(os.getloadavg())
     if bare_s:
         out["bare_s_per_point"] = statistics.median(bare_s)
         out["overhead_vs_bare"] = statistics.median(ratio_bare)
         out["overhead_vs_task"] = statistics.median(ratio_task)
         out["overhead_vs_bare_all"] = ratio_bare
-    if "workers_1" in out and "workers_2" in out:
-        out["speedup_2_over_1"] = (out["workers_2"]["points_per_s"]
-                                   / out["workers_1"]["points_per_s"])
+        out["overhead_vs_task_all"] = ratio_task
+    if speedups:
+        out["speedup_2_over_1"] = statistics.median(speedups)
+        out["speedup_2_over_1_all"] = speedups
     return out
 
 
