@@ -1,0 +1,289 @@
+"""Running a sweep on dask.distributed: a ``LocalCluster`` of worker processes (one thread
+each: the model and pythonfmu hold the GIL) by default, or an existing cluster by its
+scheduler address. The driver (this process) owns the store; workers only compute.
+
+Ordering and trim continuation: points are queued as a wave along the first axis (every
+line of the grid takes its first point, then every line its second..., see ``order``).
+A point is given, when it is submitted, the trim of the nearest point (Euclidean
+distance in grid indices, same inflow model, at most one step away along every axis)
+that has finished with a trim, in this run or an earlier one (none: the momentum-theory
+guess). The driver keeps up to ``2 x (worker threads)`` points in flight; a queued point
+whose neighbour is being computed waits for it, unless a worker would idle (see
+``_drive``). On a cluster which
+neighbour seeds which point therefore depends on timing, not the result (the trim is
+the same to its tolerance); ``trim_start`` records it. A seeded trim that fails is tried
+again from the momentum-theory guess.
+"""
+
+from __future__ import annotations
+
+import collections
+import contextlib
+import itertools
+import logging
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .spec import FMUSpec, SweepSpec
+from .store import Store
+from .variables import ERROR, OK, STATUS
+
+IN_FLIGHT_PER_THREAD = 2
+#: how many pending points the driver looks through for one that has a finished neighbour
+SCAN = 64
+HOST = "127.0.0.1"
+
+
+@dataclass
+class SweepReport:
+    output: Path
+    total: int
+    already_done: int
+    computed: int
+    counts: dict = field(default_factory=dict)    # status name -> points (whole store)
+    wall_s: float = 0.0
+    dashboard: str | None = None
+    workers: int = 0
+
+    @property
+    def rate(self) -> float:
+        return self.computed / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+@contextlib.contextmanager
+def client_for(workers: int | None = None, scheduler: str | None = None):
+    """A dask Client: to the scheduler at ``scheduler``, else to a new LocalCluster of
+    ``workers`` processes (default: one per core) on 127.0.0.1."""
+    from distributed import Client, LocalCluster
+    if scheduler:
+        with Client(scheduler, timeout="30s") as client:
+            yield client
+        return
+    n = workers or os.cpu_count() or 1
+    with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host=HOST,
+                      dashboard_address=f"{HOST}:0", silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
+        yield client
+
+
+def _threads(client) -> int:
+    return max(1, sum(client.nthreads().values()))
+
+
+class Continuation:
+    """Finished trims by grid index, and the nearest finished neighbour of a point: the
+    same inflow model, at most one step away along every axis, nearest first (then in a
+    fixed order of the offsets)."""
+
+    def __init__(self, spec: SweepSpec):
+        self.shape = spec.shape
+        n = len(self.shape) - 1
+        offsets = [o for o in itertools.product((-1, 0, 1), repeat=n) if any(o)]
+        self.offsets = sorted(offsets, key=lambda o: (sum(x * x for x in o), o))
+        self.done: dict[tuple, int] = {}
+        self.seeds: dict[int, dict] = {}
+
+    def _neighbours(self, flat: int):
+        idx = np.unravel_index(flat, self.shape)
+        for o in self.offsets:
+            key = (int(idx[0]), *(int(i) + d for i, d in zip(idx[1:], o)))
+            if all(0 <= k < n for k, n in zip(key[1:], self.shape[1:])):
+                yield key
+
+    def key(self, flat: int) -> tuple:
+        return tuple(int(i) for i in np.unravel_index(flat, self.shape))
+
+    def add(self, flat: int, seed: dict) -> None:
+        self.done[self.key(flat)] = flat
+        self.seeds[flat] = seed
+
+    def nearest(self, flat: int):
+        """(flat index, seed) of the nearest finished neighbour, or (None, None)."""
+        for key in self._neighbours(flat):
+            f = self.done.get(key)
+            if f is not None:
+                return f, self.seeds[f]
+        return None, None
+
+    def worth_waiting(self, flat: int, running: set) -> bool:
+        """No finished neighbour yet, but one is being computed."""
+        keys = {self.key(f) for f in running}
+        return any(k in keys for k in self._neighbours(flat))
+
+    def from_store(self, store: Store) -> None:
+        """Trims finished in earlier runs (their stored state and controls)."""
+        if "trim_state" not in store.data:
+            return
+        ok = np.flatnonzero(store.status.reshape(-1) == OK)
+        flat_vars = {n: store.data[n].reshape(len(store.status.reshape(-1)), -1)
+                     for n in ("trim_theta_0", "trim_theta_1c", "trim_theta_1s",
+                               "trim_theta_tr", "trim_theta", "trim_phi", "trim_state")}
+        for f in ok:
+            self.add(int(f), {
+                "controls": [float(flat_vars[n][f, 0]) for n in
+                             ("trim_theta_0", "trim_theta_1c", "trim_theta_1s",
+                              "trim_theta_tr")],
+                "theta": float(flat_vars["trim_theta"][f, 0]),
+                "phi": float(flat_vars["trim_phi"][f, 0]),
+                "x0": flat_vars["trim_state"][f].tolist()})
+
+
+def order(spec: SweepSpec, flats: list[int]) -> list[int]:
+    """Submission order: a wave along the first axis. Every line of the grid (an inflow
+    model and a combination of the other axes' values) takes its first point, then
+    every line its second, and so on; when there are at least as many lines as points
+    in flight, a point's predecessor on its line has been submitted that many points
+    earlier and has usually finished, so it can seed the trim."""
+    shape = spec.shape
+    def key(f):
+        idx = np.unravel_index(f, shape)
+        return (*idx[1:2], idx[0], *idx[2:])
+    return sorted(flats, key=key)
+
+
+def _progress(total: int, quiet: bool, initial: int = 0):
+    from tqdm import tqdm
+    return tqdm(total=total, initial=initial, unit="point", file=sys.stderr, disable=quiet,
+                dynamic_ncols=True, smoothing=0.1, mininterval=0.2)
+
+
+def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
+        scheduler: str | None = None, quiet: bool = False, client=None,
+        fmu: str | Path | None = None, log=None, plots: bool = True) -> SweepReport:
+    """Run (or resume) a sweep into ``output``; returns counts and timings (``wall_s``:
+    from the first submission to the last point recorded)."""
+    from .plots import write_plots
+    log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    store = Store(output, spec).open()
+    try:
+        todo = store.missing()
+        report = SweepReport(Path(output), spec.size, spec.size - len(todo), 0)
+        if todo:
+            with (contextlib.nullcontext(client) if client is not None
+                  else client_for(workers, scheduler)) as c:
+                report.workers = len(c.nthreads())
+                report.dashboard = c.dashboard_link
+                if not quiet:
+                    log(f"sweep: {spec.size} points, {report.already_done} done, "
+                        f"{len(todo)} to compute on {report.workers} worker(s) "
+                        f"({_threads(c)} threads); dashboard {c.dashboard_link}")
+                t0 = time.perf_counter()
+                if isinstance(spec, FMUSpec):
+                    from .fmu_tasks import submit_fmu
+                    report.computed = _drive(c, store, order(spec, todo), quiet,
+                                             submit_fmu(c, spec, fmu))
+                else:
+                    report.computed = _drive(c, store, order(spec, todo), quiet,
+                                             _native_submitter(c, spec, store))
+                report.wall_s = time.perf_counter() - t0
+        store.flush()
+        codes = store.status.reshape(-1)
+        report.counts = {s: int(np.sum(codes == i)) for i, s in enumerate(STATUS)}
+    finally:
+        store.close()
+    if plots and not isinstance(spec, FMUSpec):
+        write_plots(store.dataset(), spec, Path(output) / "plots")
+    return report
+
+
+class NativeTasks:
+    """The task of each point of a native sweep, with the continuation seed known when
+    it is made; ``finished`` adds a point's trim to the seeds."""
+
+    def __init__(self, spec: SweepSpec, store: Store | None = None):
+        self.spec = spec
+        self.points = spec.points()
+        self.cont = Continuation(spec)
+        if store is not None:
+            self.cont.from_store(store)
+        self.compute = {"power": spec.power, "eigenvalues": spec.eigenvalues,
+                        "perturbation_scale": spec.perturbation_scale,
+                        "step_response": spec.step_response}
+
+    def task(self, flat: int) -> dict:
+        p = self.points[flat]
+        seed_index, seed = self.cont.nearest(flat)
+        return {"index": flat, "helicopter": self.spec.helicopter, "inflow": p.inflow,
+                "mu": p.mu, "turn_rate": p.turn_rate, "parameters": p.parameters,
+                "compute": self.compute, "seed": seed, "seed_index": seed_index}
+
+    def finished(self, rec: dict) -> None:
+        if rec.get("seed") is not None:
+            self.cont.add(int(rec["index"]), rec["seed"])
+
+
+def _native_submitter(client, spec: SweepSpec, store: Store):
+    from .tasks import run_point
+    tasks = NativeTasks(spec, store)
+
+    def submit(flat: int):
+        return client.submit(run_point, tasks.task(flat), pure=False,
+                             key=f"point-{flat}-{os.getpid()}-{store.run}")
+
+    submit.finished = tasks.finished
+    submit.continuation = tasks.cont
+    return submit
+
+
+def _drive(client, store: Store, queue: list[int], quiet: bool, submit) -> int:
+    """Submit the points in ``queue`` order, keep up to 2 x threads in flight and record
+    each as it finishes. With continuation (``submit.continuation``), the next point is
+    the first of the next ``SCAN`` pending ones that either has a finished neighbour to
+    start from or has no neighbour being computed (waiting would not give it one); a
+    point whose neighbour is being computed is submitted only while fewer points than
+    worker threads are in flight (so no worker idles), else it waits for a later one."""
+    from distributed import as_completed
+    threads = _threads(client)
+    window = IN_FLIGHT_PER_THREAD * threads
+    cont = getattr(submit, "continuation", None)
+    finished = getattr(submit, "finished", None)
+    pending = collections.deque(queue)
+    ac = as_completed()
+    flat_of: dict = {}
+
+    def pick():
+        if not pending:
+            return None
+        if cont is not None:
+            running = set(flat_of.values())
+            for i, f in enumerate(itertools.islice(pending, SCAN)):
+                if cont.nearest(f)[0] is not None or not cont.worth_waiting(f, running):
+                    del pending[i]
+                    return f
+            if len(flat_of) >= threads:
+                return None
+        return pending.popleft()
+
+    def fill():
+        while len(flat_of) < window:
+            f = pick()
+            if f is None:
+                return
+            fut = submit(f)
+            flat_of[fut.key] = f
+            ac.add(fut)
+
+    fill()
+    done = 0
+    with _progress(len(queue), quiet) as bar:
+        for fut in ac:
+            flat = flat_of.pop(fut.key)
+            try:
+                rec = fut.result()
+            except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker: the point failed
+                rec = {"index": flat, "status": ERROR, "values": {},
+                       "reason": f"{type(exc).__name__}: {' '.join(str(exc).split())}"}
+            fut.release()
+            if finished is not None:
+                finished(rec)
+            rec.pop("seed", None)
+            store.record(rec)
+            done += 1
+            bar.update(1)
+            fill()
+    return done
