@@ -76,3 +76,78 @@ def test_pitt_peters_turns_with_the_wind():
     side = scipy.optimize.fsolve(f, [0.05, 0.0, 0.0], xtol=1e-14)
     assert side[0] == pytest.approx(ahead[0], rel=1e-10)
     assert side[2] == pytest.approx(-ahead[1], rel=1e-8) and abs(side[1]) < 1e-12
+
+
+# --- Pitt-Peters against the published matrices (Peters & HaQuang 1988; the paper's
+# eq. A.2-A.3, with the notes' corrected A.1) -------------------------------------------
+
+def _published_rates(lam, forcing, mu, mu_z):
+    """{lambda_0, lambda_1s, lambda_1c}' = M^-1 ({C_T, C_L, C_M} - L^-1 {lambda}), built
+    with numpy from the matrices as printed (wind axes = hub axes in straight flight)."""
+    lam0 = lam[0]
+    lam_t = mu_z + lam0
+    V_T = math.hypot(mu, lam_t)
+    V_m = (mu * mu + lam_t * (lam_t + lam0)) / V_T
+    chi = math.atan2(mu, lam_t)
+    X = math.tan(chi / 2)
+    Lt = np.array([[0.5, 0.0, 15 * math.pi / 64 * X],
+                   [0.0, -4 / (1 + math.cos(chi)), 0.0],
+                   [15 * math.pi / 64 * X, 0.0, -4 * math.cos(chi) / (1 + math.cos(chi))]])
+    L = Lt @ np.diag([1 / V_T, 1 / V_m, 1 / V_m])
+    M = np.diag([8 / (3 * math.pi), -16 / (45 * math.pi), -16 / (45 * math.pi)])
+    return np.linalg.solve(M, np.asarray(forcing) - np.linalg.solve(L, lam))
+
+
+@pytest.mark.parametrize("mu,mu_z", [(0.05, 0.0), (0.15, 0.01), (0.3, 0.03), (0.3, -0.01)])
+def test_pitt_peters_rates_are_the_published_matrices_in_forward_flight(mu, mu_z):
+    """Off-equilibrium states and moment forcing, so that every entry of L (the skew
+    coupling 15 pi X / 64 both ways, the cos(chi) terms) and of M enters."""
+    rng = np.random.default_rng(int(mu * 100))
+    for _ in range(5):
+        lam = np.array([0.04, 0.0, 0.0]) + rng.normal(scale=[0.01, 0.01, 0.01])  # 0, 1s, 1c
+        forcing = np.array([CT, 0.0, 0.0]) + rng.normal(scale=[5e-4, 2e-4, 2e-4])
+        d0, dc, ds = pitt_peters_rates(lam[0], lam[2], lam[1], forcing[0], forcing[1],
+                                       forcing[2], mu, mu_z, 1.0, 0.0, 1.0)
+        ref = _published_rates(lam, forcing, mu, mu_z)
+        # round-off of a 3x3 solve with entries O(1-20): 1e-12 of the largest rate
+        np.testing.assert_allclose([d0, ds, dc], ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))
+
+
+def _step_time_constant(index, forcing_step, final):
+    """Time constant (in tau = Omega t) of one hover inflow state after a small step in
+    its forcing, measured from an integration of pitt_peters_rates: the time it takes to
+    cover 1 - 1/e of the way to the closed-form steady value `final`."""
+    import scipy.integrate
+    lam0 = math.sqrt(CT / 2)
+    base = np.array([CT, 0.0, 0.0])
+    forcing = base + forcing_step
+
+    def f(_t, y):       # y = lambda_0, lambda_1c, lambda_1s (kernel order)
+        return pitt_peters_rates(y[0], y[1], y[2], forcing[0], forcing[1], forcing[2],
+                                 0.0, 0.0, 1.0, 0.0, 1.0)
+    sol = scipy.integrate.solve_ivp(f, (0, 20.0), [lam0, 0.0, 0.0], rtol=1e-12, atol=1e-15,
+                                    dense_output=True)
+    tau = np.linspace(0, 20.0, 20001)
+    y = sol.sol(tau)[index]
+    start = y[0]
+    target = start + (1 - math.exp(-1)) * (final - start)
+    i = np.argmax(np.abs(y - start) >= abs(target - start))
+    return tau[i]
+
+
+def test_inflow_time_constants_from_a_thrust_step():
+    """Hover, linearised: M11 lambda_0' + 4 lambda_0 dlambda_0 = dC_T, so
+    tau_0 = M11 / (4 lambda_0); the cyclic states decay with M22 = M33 = -16/(45 pi) against
+    L22^-1 = -V_m / 2 = -lambda_0: tau_1 = 16 / (45 pi lambda_0)."""
+    lam0 = math.sqrt(CT / 2)
+    tau_0 = 8 / (3 * math.pi) / (4 * lam0)
+    tau_1 = 16 / (45 * math.pi * lam0)
+    # a 1e-3 relative step: non-linearity O(1e-3), time grid 1e-3 tau
+    # steady values: lambda_0 = sqrt(C_T / 2); lambda_1s = -C_L / lambda_0,
+    # lambda_1c = -C_M / lambda_0 (L22^-1 = L33^-1 = -lambda_0)
+    t0 = _step_time_constant(0, [1e-3 * CT, 0, 0], math.sqrt(1.001 * CT / 2))
+    t1s = _step_time_constant(2, [0, 1e-6, 0], -1e-6 / lam0)
+    t1c = _step_time_constant(1, [0, 0, 1e-6], -1e-6 / lam0)
+    assert t0 == pytest.approx(tau_0, rel=3e-3)
+    assert t1s == pytest.approx(tau_1, rel=3e-3)
+    assert t1c == pytest.approx(tau_1, rel=3e-3)

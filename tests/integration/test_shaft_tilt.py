@@ -1,0 +1,59 @@
+"""A tilted shaft (main_rotor.shaft_tilt, forward positive), the only place the hub axes
+differ from the body axes. Default configuration has zero tilt, so these tests set it."""
+
+import math
+
+import numpy as np
+import pytest
+
+from heli_fmu import conventions as C
+from heli_fmu.config import load_helicopter
+from heli_fmu.dynamics import derivatives, work_arrays
+from heli_fmu.kernel_params import kernel_params
+from heli_fmu.model import HelicopterModel
+from heli_fmu.trim import FlightCondition
+
+TILT = math.radians(3.0)
+
+
+def test_hub_velocity_is_the_body_velocity_in_tilted_axes():
+    """Forward tilt tau: the shaft (hub z, down) is (-sin tau, 0, cos tau) in body axes,
+    hub x is (cos tau, 0, sin tau). Flying forward, air goes down through a forward-tilted
+    disc: mu_z = (u sin tau - w cos tau) / (Omega R) > 0 for small w."""
+    h = load_helicopter().replace({"main_rotor.shaft_tilt": TILT})
+    p = kernel_params(h, C.UNIFORM)
+    x = np.zeros(C.N_STATES)
+    x[C.IU:C.IU + 3] = [50.0, 3.0, 2.0]
+    x[C.IQ] = 0.1
+    xdot, aux, wk = work_arrays()
+    derivatives(x, np.array([0.13, 0, 0, 0.14]), p.record[0], True, xdot, aux, wk)
+    mr = h.main_rotor
+    hub = np.array([mr.hub_x, mr.hub_y, mr.hub_z])
+    v = x[C.IU:C.IU + 3] + np.cross(x[C.IP:C.IP + 3], hub)
+    x_h = np.array([math.cos(TILT), 0, math.sin(TILT)])
+    y_h = np.array([0.0, 1.0, 0.0])
+    z_h = np.array([-math.sin(TILT), 0, math.cos(TILT)])
+    tip = mr.angular_speed * mr.radius
+    assert aux[C.A_MU] == pytest.approx(math.hypot(v @ x_h, v @ y_h) / tip, rel=1e-12)
+    assert aux[C.A_MUZ] == pytest.approx(-(v @ z_h) / tip, rel=1e-12)
+    assert aux[C.A_MUZ] > 0
+
+
+@pytest.mark.parametrize("tilt_deg", [3.0, -2.0])
+def test_shaft_tilt_shifts_the_hover_attitude_by_the_tilt(get_trim, tilt_deg):
+    """In hover, with the hub on the CG's vertical at the CG (so that tilting the body
+    moves no force line), a shaft tilted forward by tau is flown with the body pitched up
+    by tau: the rotor then sits in the air exactly as before. What is left is the tail
+    rotor's rolling and yawing moments, which mix by sin tau in hub axes and move the
+    pitch attitude by 0.017 deg at 3 deg tilt and 0.012 deg at -2 deg (0.6 % of the tilt);
+    tolerance 2 % of the tilt, three times that."""
+    h = load_helicopter().replace({"main_rotor.hub_x": 0.0, "main_rotor.hub_z": 0.0})
+    base = HelicopterModel(h, "uniform").trim(FlightCondition(0.0))
+    tau = math.radians(tilt_deg)
+    tilted = HelicopterModel(h.replace({"main_rotor.shaft_tilt": tau}), "uniform").trim(
+        FlightCondition(0.0))
+    assert tilted.theta - base.theta == pytest.approx(tau, rel=0.02)
+    # collective and thrust nearly unchanged: the rotor does the same job, apart from the
+    # bank, which moves by 0.13 deg and changes the thrust needed by 1.1e-4 (x4 margin)
+    assert tilted.controls[0] == pytest.approx(base.controls[0], abs=math.radians(0.005))
+    assert tilted.aux["C_T"] == pytest.approx(base.aux["C_T"], rel=5e-4)
