@@ -1,11 +1,18 @@
-"""The paper's Tables 3 and 4 (values in heli_fmu/data/paper_results.toml).
+"""The paper's Tables 3 and 4 and its flap-mode frequency, entry by entry (expected values:
+heli_fmu/data/paper_results.toml, the one copy of the paper's numbers).
 
-Tolerances are the project's acceptance bars: theta_0 within 0.5 deg, the other trim
-angles within 1 deg (the paper leaves blade mass, root cut-out, profile drag, tail-surface
-slopes and air density open; docs/parameters.md), and the hover eigenvalue structure with
-the roll subsidence within 25 %.
+Two kinds of bound, kept apart and named:
+
+* AGREEMENT: the model reproduces the paper's entry to within the bar given beside it.
+* DISAGREEMENT: the model does not reproduce the entry. The paper leaves blade mass, root
+  cut-out, profile drag, tail-surface slopes, hinge offset and air density open
+  (docs/parameters.md), and each such entry is listed, with its size and likely cause, in
+  docs/validation.md. The bound here is the disagreement measured when it was recorded
+  times 1.25 (rounded up), so that the test fails if the model moves further from the
+  paper; it is not a claim of agreement.
 """
 
+import math
 import tomllib
 from importlib import resources
 
@@ -13,10 +20,33 @@ import numpy as np
 import pytest
 
 from heli_fmu import conventions as C
+from heli_fmu.dynamics import derivatives, work_arrays
+from heli_fmu.rotor.mbc import from_mbc, to_mbc
 
 PAPER = tomllib.loads(resources.files("heli_fmu").joinpath("data/paper_results.toml")
                       .read_text())
 T4 = PAPER["table4"]
+T3 = PAPER["table3"]
+ROWS = T4["rows"]
+
+# --- Table 4 -----------------------------------------------------------------------------
+#: the paper prints three decimals; an entry agrees if within 0.05 deg (ten times the
+#: 0.005 deg that separates the paper's Drees and dynamic-inflow theta_0 from each other
+#: in its own table, i.e. well inside what the open parameters move)
+T4_AGREEMENT_DEG = 0.05
+#: (inflow, row): bound in deg = 1.25 x |model - paper| measured (docs/validation.md);
+#: every entry not listed must meet T4_AGREEMENT_DEG
+T4_DISAGREEMENT_DEG = {
+    ("uniform", "theta_0"): 0.46, ("uniform", "theta_1c"): 0.18,
+    ("uniform", "theta_1s"): 0.30, ("uniform", "theta"): 0.19, ("uniform", "phi"): 0.24,
+    ("drees", "theta_0"): 0.45, ("drees", "theta_1s"): 0.28, ("drees", "theta"): 0.18,
+    ("drees", "phi"): 0.15,
+    ("updated_drees", "theta_0"): 0.45, ("updated_drees", "theta_1s"): 0.28,
+    ("updated_drees", "theta"): 0.18, ("updated_drees", "phi"): 0.15,
+    ("dynamic", "theta_0"): 0.46, ("dynamic", "theta_1c"): 0.08,
+    ("dynamic", "theta_1s"): 0.50, ("dynamic", "theta_tr"): 0.51, ("dynamic", "theta"): 0.28,
+    ("dynamic", "phi"): 0.13,
+}
 
 
 def _trim_deg(get_trim, inflow):
@@ -28,27 +58,158 @@ def _trim_deg(get_trim, inflow):
 def test_table4_trim_at_mu_005(get_trim, inflow):
     ours = _trim_deg(get_trim, inflow)
     paper = np.array(T4[inflow])
-    assert abs(ours[0] - paper[0]) <= 0.5, f"theta_0 {ours[0]:.3f} vs {paper[0]}"
-    for i in range(1, 6):
-        assert abs(ours[i] - paper[i]) <= 1.0, f"{T4['rows'][i]} {ours[i]:.3f} vs {paper[i]}"
+    for i, row in enumerate(ROWS):
+        bound = T4_DISAGREEMENT_DEG.get((inflow, row), T4_AGREEMENT_DEG)
+        assert abs(ours[i] - paper[i]) <= bound, \
+            f"{inflow} {row}: {ours[i]:.3f} vs paper {paper[i]} (bound {bound})"
+
+
+#: named disagreements of the differences between models (deg, 1.25 x measured)
+T4_DIFFERENCE_DISAGREEMENT_DEG = {
+    ("uniform", "drees", "theta_1c"): 0.23,         # model +1.380, paper +1.199
+    ("uniform", "drees", "phi"): 0.10,              # model +0.626, paper +0.551
+    ("drees", "dynamic", "theta_1s"): 0.22,         # model +0.315, paper +0.143
+    ("drees", "dynamic", "theta_tr"): 0.50,         # model -0.003, paper +0.393
+    ("drees", "dynamic", "theta"): 0.10,            # model -0.143, paper -0.066
+}
+
+
+@pytest.mark.parametrize("a,b", [("uniform", "drees"), ("drees", "dynamic")])
+def test_table4_differences_between_inflow_models(get_trim, a, b):
+    """What Table 4 is about: the change of the trim from one inflow model to another,
+    which the parameters the paper leaves open move much less than the absolute values.
+    Agreement bar T4_AGREEMENT_DEG; the entries that miss it are named."""
+    ours = _trim_deg(get_trim, b) - _trim_deg(get_trim, a)
+    paper = np.array(T4[b]) - np.array(T4[a])
+    for i, row in enumerate(ROWS):
+        bound = T4_DIFFERENCE_DISAGREEMENT_DEG.get((a, b, row), T4_AGREEMENT_DEG)
+        assert abs(ours[i] - paper[i]) <= bound, \
+            f"{b} - {a} {row}: {ours[i]:.3f} vs paper {paper[i]:.3f} (bound {bound})"
+    if a == "uniform":
+        assert ours[1] > 0      # Drees needs more lateral cyclic (physics notes)
 
 
 def test_table4_drees_and_updated_drees_trim_alike(get_trim):
+    """Identical in the paper to its three printed decimals: in steady state both use the
+    mean thrust (physics notes). The model's two solve the same equations by different
+    routes (Newton outer loop vs the instantaneous thrust), agreeing to 1e-6 deg
+    (achieved 9e-8 deg; the trim tolerance, x10)."""
     np.testing.assert_allclose(_trim_deg(get_trim, "drees"),
-                               _trim_deg(get_trim, "updated_drees"), atol=0.01)
+                               _trim_deg(get_trim, "updated_drees"), atol=1e-6)
 
 
-def test_table4_uniform_inflow_needs_less_lateral_cyclic(get_trim):
-    assert _trim_deg(get_trim, "uniform")[1] < _trim_deg(get_trim, "drees")[1]
+# --- Table 3 -----------------------------------------------------------------------------
 
-
-def test_table3_hover_eigenvalues_scale_01(get_model, get_trim):
-    lin = get_model("drees").linearize(get_trim("drees"), perturbation_scale=0.1)
+def _modes(lin):
+    """(four real modes, most negative first; the stable pair; the unstable pair), each
+    oscillatory pair as (re, |im|)."""
     ev = lin.eigenvalues()
-    real = ev[np.abs(ev.imag) < 1e-9].real
+    real = np.sort(ev[np.abs(ev.imag) < 1e-9].real)
     osc = ev[ev.imag > 1e-9]
-    assert len(real) == 4 and np.all(real < 0), ev
-    assert len(osc) == 2, ev
-    assert np.sum(osc.real > 0) == 1, ev
-    fastest = real.min()
-    assert abs(fastest - (-10.77)) <= 0.25 * 10.77, fastest
+    assert len(real) == 4 and len(osc) == 2, ev
+    osc = osc[np.argsort(osc.real)]
+    return real, [(z.real, z.imag) for z in osc]
+
+
+#: named disagreements at the paper's baseline scale 0.1 (1/s): 1.25 x |model - paper|
+T3_REAL_DISAGREEMENT = [2.33, 0.38, 0.19, 0.52]       # measured 1.86, 0.30, 0.146, 0.411
+T3_OSC_DISAGREEMENT = [(0.037, 0.016), (0.072, 0.084)]  # measured (0.029, 0.012), (0.057, 0.067)
+
+
+@pytest.fixture(scope="module")
+def table3_models(get_model, get_trim):
+    op = get_trim("drees")
+    return {s: _modes(get_model("drees").linearize(op, s)) for s in T3["scales"]}
+
+
+def test_table3_every_mode_at_the_baseline_scale(table3_models):
+    i = T3["scales"].index(0.1)
+    real, osc = table3_models[0.1]
+    paper_real, paper_osc = np.array(T3["real"][i]), T3["oscillatory"][i]
+    for k in range(4):
+        assert real[k] < 0
+        assert abs(real[k] - paper_real[k]) <= T3_REAL_DISAGREEMENT[k], (k, real[k])
+    # one stable and one unstable oscillation, as in the paper
+    assert osc[0][0] < 0 < osc[1][0]
+    for k in range(2):
+        assert abs(osc[k][0] - paper_osc[k][0]) <= T3_OSC_DISAGREEMENT[k][0], (k, osc[k])
+        assert abs(osc[k][1] - paper_osc[k][1]) <= T3_OSC_DISAGREEMENT[k][1], (k, osc[k])
+
+
+def _flat(modes):
+    real, osc = modes
+    return np.array([*real, *(v for pair in osc for v in pair)])
+
+
+def test_table3_perturbation_scale_study(table3_models):
+    """The paper's point: the eigenvalues hardly depend on the perturbation size from 1 to
+    0.001 times the baseline. Each mode of the model may move over those scales no more
+    than the paper's own does (max - min of its rows) plus 0.01 for its two printed
+    decimals. The paper's 1e-4 row drifts (roll -11.23); the model's does not (forward
+    differences of converged inner loops, no round-off at that size): a named
+    disagreement, and the model's 1e-4 row is held to the same bound."""
+    scales = T3["scales"]
+    paper = np.array([[*T3["real"][i], *(v for pair in T3["oscillatory"][i] for v in pair)]
+                      for i in range(len(scales))])
+    ours = np.array([_flat(table3_models[s]) for s in scales])
+    upto = scales.index(0.001) + 1
+    paper_spread = paper[:upto].max(axis=0) - paper[:upto].min(axis=0)
+    our_spread = ours.max(axis=0) - ours.min(axis=0)        # all six scales, 1e-4 too
+    assert np.all(our_spread <= paper_spread + 0.01), (our_spread, paper_spread)
+
+
+def test_table3_forward_differences_converge_at_first_order(table3_models):
+    """Forward differences have an error proportional to the step: from scale 0.1 to 0.01
+    the distance to the 1e-4 eigenvalues must shrink about tenfold (0.05-0.2; measured
+    0.10). Only the modes that move by more than 1e-4 at 0.1 (the rest are at the inner
+    loop's noise level)."""
+    ref = _flat(table3_models[0.0001])
+    d1 = np.abs(_flat(table3_models[0.1]) - ref)
+    d2 = np.abs(_flat(table3_models[0.01]) - ref)
+    big = d1 > 1e-4
+    assert big.sum() >= 3
+    assert np.all((d2[big] / d1[big] > 0.05) & (d2[big] / d1[big] < 0.2)), d2 / d1
+
+
+# --- flap modes (section 4.2) -----------------------------------------------------------
+
+def test_collective_flap_mode_frequency(get_model, get_trim):
+    """Collective flap mode in hover with the body held: eigenvalues of the blade
+    equations linearised in multi-blade coordinates (fixed frame, time-invariant in hover
+    for four blades). The paper reports 5.23 Hz; the model's 5.44 Hz (damping 10.8 1/s,
+    zeta 0.30 against the 0.40 the notes infer) is a named disagreement of 0.21 Hz
+    (docs/validation.md), bound 1.25 x: 0.27 Hz."""
+    model, op = get_model("drees"), get_trim("drees")
+    p, x0 = model.params, op.x0
+    Om = p.Omega
+
+    def f(z):
+        x = x0.copy()
+        x[C.IAZIMUTH] = 0.0
+        beta, rates = np.empty(4), np.empty(4)
+        from_mbc(z[:4], 0.0, beta)
+        zc, zd = z[:4], z[4:]
+        # d/dt of beta_k in multi-blade coordinates (cos and sin of az_k move at Omega)
+        from_mbc(np.array([zd[0], zd[1] + Om * zc[2], zd[2] - Om * zc[1], zd[3]]), 0.0, rates)
+        x[C.IBETA:C.IBETA + 4] = beta
+        x[C.IBETA_DOT:C.IBETA_DOT + 4] = rates
+        xdot, aux, wk = work_arrays()
+        derivatives(x, op.controls, p.record[0], True, xdot, aux, wk)
+        m = np.empty(4)
+        to_mbc(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, m)
+        return np.array([*zd, m[0], m[1] - 2 * Om * zd[2] + Om ** 2 * zc[1],
+                         m[2] + 2 * Om * zd[1] + Om ** 2 * zc[2], m[3]])
+
+    z0 = np.zeros(8)
+    f0 = f(z0)
+    A = np.empty((8, 8))
+    for j in range(8):
+        z = z0.copy()
+        z[j] += 1e-7
+        A[:, j] = (f(z) - f0) / 1e-7
+    # the collective block (beta_0, beta_0') on its own
+    ev = np.linalg.eigvals(A[np.ix_([0, 4], [0, 4])])
+    hz = abs(ev[0].imag) / (2 * math.pi)
+    assert abs(hz - PAPER["flap"]["collective_mode_hz"]) <= 0.27, hz
+    # undamped frequency is nu_beta Omega raised by the aerodynamic stiffness only a little
+    assert abs(ev[0]) == pytest.approx(1.09 * Om, rel=0.02)
