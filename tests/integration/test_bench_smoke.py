@@ -10,10 +10,23 @@ def test_bench_quick_native(tmp_path):
     r = bench.run(fmu=None, quick=True)
     acc = r["accuracy"]
     assert set(acc) == {"euler", "rk4"}
-    # RK4 must be accurate at a coarser step than explicit Euler
+    # RK4 must be accurate at a coarser step than explicit Euler: RK4 has an accurate
+    # step, and Euler is not accurate (1 % bar of bench.accuracy) at it, nor at any
+    # coarser one, whether or not Euler has an accurate step among the candidates
     rk4 = acc["rk4"]["coarsest_accurate_step_deg"]
     euler = acc["euler"]["coarsest_accurate_step_deg"]
-    assert rk4 is not None and (euler is None or rk4 > euler)
+    assert rk4 is not None
+    assert euler is None or rk4 > euler
+    err_e = {float(k): v for k, v in acc["euler"]["worst_relative_error_by_step"].items()}
+    err_r = {float(k): v for k, v in acc["rk4"]["worst_relative_error_by_step"].items()}
+    assert err_r[rk4] <= 0.01 < err_e[rk4]
+    for step in err_e:
+        assert err_r[step] < err_e[step], step
+    # and the errors shrink at each method's order between the quick candidates 10, 5
+    # and 1 deg: Euler first order (ratio 5 for 5 -> 1 deg, measured 5.3; bounds x/1.4),
+    # RK4 fourth order (ratio 16 for 10 -> 5 deg, measured 16.6; bounds x/2)
+    assert 5 / 1.4 < err_e[5.0] / err_e[1.0] < 5 * 1.4
+    assert 16 / 2 < err_r[10.0] / err_r[5.0] < 16 * 2
     for label in ("coarsest", "paper_0.5deg"):
         v = r["native"][label]["dynamic"]
         assert v["wall_s"] > 0 and v["real_time_factor"] > 0 and v["trim_and_response_s"] > 0

@@ -48,7 +48,8 @@ def test_summary_parses_and_has_table4_for_the_four_inflow_models(quick_run):
             assert abs(row["ours_deg"] - row["paper_deg"] - row["diff_deg"]) < 1e-9
     assert summary["table4"]["max_abs_diff_deg"] >= 0.0
     assert set(summary["wall_time_s"]) >= {"table3_fig03", "table4", "total"}
-    assert isinstance(summary["failures"], list)
+    assert summary["failures"] == [], summary["failures"]
+    assert returned["failures"] == []
     assert summary["table4"] == returned["table4"]
 
 

@@ -1,7 +1,8 @@
 """SSP fixtures: one session build of ControlInputs.fmu and the archives.
 
 The helicopter FMU comes from ``python build_fmu.py`` (dist/osp/Helicopter.fmu); it is
-built here in a subprocess if missing. The SSP package is then built into a temporary
+built here in a subprocess if missing or stale: both FMUs' resources/heli_fmu_bundle.json
+"hash" must equal heli_fmu.fmu.build.content_hash of a fresh stage of this checkout. The SSP package is then built into a temporary
 directory, in a fresh process (``python -m heli_fmu.ssp.build``), so these tests never
 depend on stale archives in dist/. Every engine run is a fresh process too: pythonfmu
 FMUs share the host's module cache, and their library can abort at interpreter exit.
@@ -10,9 +11,12 @@ FMUs share the host's module cache, and their library can abort at interpreter e
 from __future__ import annotations
 
 import os
+import json
 import shutil
 import subprocess
 import sys
+import tempfile
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -32,14 +36,40 @@ def heli_fmu_cli(*args, timeout=600, cwd=REPO):
                cwd=cwd)
 
 
+def fresh_bundle_hash() -> str:
+    """The bundle hash a build of this checkout would write (a fresh stage)."""
+    from heli_fmu.fmu.build import stage
+    with tempfile.TemporaryDirectory(prefix="heli_fmu_stage_") as tmp:
+        return stage(Path(tmp))["hash"]
+
+
+def bundle_hash(fmu: Path) -> str | None:
+    """The "hash" of an FMU's resources/heli_fmu_bundle.json, None if it has none."""
+    if not fmu.is_file():
+        return None
+    try:
+        with zipfile.ZipFile(fmu) as z:
+            return json.loads(z.read("resources/heli_fmu_bundle.json"))["hash"]
+    except (KeyError, ValueError, zipfile.BadZipFile):
+        return None
+
+
+def stale_fmus(dist: Path, expected: str) -> list[str]:
+    return [name for name in ("Helicopter.fmu", "osp/Helicopter.fmu")
+            if bundle_hash(dist / name) != expected]
+
+
 @pytest.fixture(scope="session")
 def helicopter_fmus() -> Path:
-    """dist/ with Helicopter.fmu and osp/Helicopter.fmu (built if missing)."""
+    """dist/ with Helicopter.fmu and osp/Helicopter.fmu of this checkout (built if missing
+    or if their bundle hash is not this checkout's)."""
     dist = REPO / "dist"
-    if not (dist / "osp" / "Helicopter.fmu").is_file():
+    expected = fresh_bundle_hash()
+    if stale_fmus(dist, expected):
         p = run([sys.executable, "build_fmu.py"], timeout=1200)
         assert p.returncode == 0, f"python build_fmu.py failed:\n{p.stdout}\n{p.stderr}"
-    assert (dist / "osp" / "Helicopter.fmu").is_file()
+    stale = stale_fmus(dist, expected)
+    assert not stale, f"{stale} in {dist} do not carry bundle {expected} after the build"
     return dist
 
 
