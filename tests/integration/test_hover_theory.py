@@ -14,16 +14,20 @@ def test_hover_thrust_and_inflow_agree_with_momentum_theory(get_trim, inflow):
     mr = h.main_rotor
     norm = h.atmosphere.density * mr.disc_area * mr.tip_speed ** 2
     C_W = h.body.mass * h.atmosphere.gravity / norm
-    # thrust carries the weight, tilted by the bank and pitch attitude (small vertical
-    # forces of the stabilisers and fuselage are nil in hover)
+    # in hover only the main rotor has a force along body z (the tail rotor's is along y,
+    # fuselage and stabilisers see no air), so the thrust balances the weight's body-z
+    # component m g cos(Theta) cos(Phi) (eq. 6c). Measured to 2e-10 (the trim's
+    # convergence); bound 1e-8.
     tilt = math.cos(op.phi) * math.cos(op.theta)
-    assert op.aux["C_T"] * tilt == pytest.approx(C_W, rel=0.01)
-    assert op.aux["lambda_0"] == pytest.approx(math.sqrt(op.aux["C_T"] / 2), rel=1e-4)
+    assert op.aux["C_T"] == pytest.approx(C_W * tilt, rel=1e-8)
+    # momentum theory in hover (eq. 2): measured to 1.5e-10; bound 1e-8
+    assert op.aux["lambda_0"] == pytest.approx(math.sqrt(op.aux["C_T"] / 2), rel=1e-8)
 
 
 def test_hover_collective_matches_blade_element_momentum_theory(get_trim):
     """C_T = (sigma a / 2) int_rc^1 (theta(r) r^2 - lambda r) dr for the trimmed collective
-    and inflow; coning and cyclic flap change it by O(beta^2) ~ 0.5 %."""
+    and inflow; coning changes it by O(beta_0^2) (cos^2 beta in the normal velocity and
+    the thrust direction): bound 2 beta_0^2 = 2.7e-3 (measured 1.8e-3)."""
     op = get_trim("uniform")
     mr = load_helicopter().main_rotor
     rc, rr, tw = mr.root_cutout, mr.pitch_reference_radius, mr.twist
@@ -32,7 +36,8 @@ def test_hover_collective_matches_blade_element_momentum_theory(get_trim):
     integral = (th0 - tw * rr) * (1 - rc ** 3) / 3 + tw * (1 - rc ** 4) / 4 \
         - lam * (1 - rc ** 2) / 2
     C_T = 0.5 * mr.solidity * mr.lift_slope * integral
-    assert op.aux["C_T"] == pytest.approx(C_T, rel=0.01)
+    beta_0 = op.x0[12:16].mean()
+    assert op.aux["C_T"] == pytest.approx(C_T, rel=2 * beta_0 ** 2)
 
 
 def test_untrimmable_condition_names_the_residual():

@@ -44,8 +44,9 @@ def test_in_vacuo_flap_period_in_time():
         prev = x[C.IBETA]
     half_periods = np.diff(crossings)
     nu = math.pi / np.mean(half_periods) / p.Omega
-    # the free body responds a little to the blade (hub moment), so not exact
-    assert nu == pytest.approx(1.09, rel=0.02)
+    # the free body responds a little to the blade (hub moment), so not exact: measured
+    # 0.2 %, bound 0.5 %
+    assert nu == pytest.approx(1.09, rel=0.005)
 
 
 def test_multi_blade_transform_round_trips():
