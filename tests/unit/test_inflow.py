@@ -151,3 +151,30 @@ def test_inflow_time_constants_from_a_thrust_step():
     assert t0 == pytest.approx(tau_0, rel=3e-3)
     assert t1s == pytest.approx(tau_1, rel=3e-3)
     assert t1c == pytest.approx(tau_1, rel=3e-3)
+
+
+def test_updated_drees_inflow_in_the_kernel_is_momentum_theory_of_the_instant():
+    """Updated Drees (eq. 2 with the instantaneous thrust): the kernel's lambda_0 solves
+    lambda_0 = C_T / (2 sqrt(mu^2 + (mu_z + lambda_0)^2)) with the C_T it reports, and its
+    harmonics are lambda_0 times the Drees k_c, k_s (wind along hub x here)."""
+    from heli_fmu import conventions as C
+    from heli_fmu.config import load_helicopter
+    from heli_fmu.dynamics import derivatives, work_arrays
+    from heli_fmu.kernel_params import kernel_params
+    p = kernel_params(load_helicopter(), C.UPDATED_DREES)
+    x = np.zeros(C.N_STATES)
+    x[C.IU], x[C.IW] = 40.0, 1.5
+    x[C.IBETA:C.IBETA + 4] = [0.04, 0.05, 0.03, 0.045]
+    x[C.IAZIMUTH] = 0.4
+    xdot, aux, wk = work_arrays()
+    derivatives(x, np.radians([8.0, 1.5, -2.0, 8.0]), p.record[0], False, xdot, aux, wk)
+    mu, mu_z, lam0 = aux[C.A_MU], aux[C.A_MUZ], aux[C.A_LAM0]
+    tip = p.Omega * p.R
+    assert mu == pytest.approx(40.0 / tip, rel=1e-12)
+    assert mu_z == pytest.approx(-1.5 / tip, rel=1e-12)
+    # Newton to 1e-15 on lambda_0 ~ 0.03
+    assert lam0 == pytest.approx(aux[C.A_CT] / (2 * math.hypot(mu, mu_z + lam0)), rel=1e-10)
+    V = math.hypot(mu, mu_z + lam0)
+    k_c = 4 / 3 * ((1 - 1.8 * mu ** 2) * V / mu - (mu_z + lam0) / mu)   # notes' first form
+    assert aux[C.A_LAM1C] == pytest.approx(lam0 * k_c, rel=1e-10)
+    assert aux[C.A_LAM1S] == pytest.approx(lam0 * -2 * mu, rel=1e-10)
