@@ -40,7 +40,7 @@ def test_hub_velocity_is_the_body_velocity_in_tilted_axes():
 
 
 @pytest.mark.parametrize("tilt_deg", [3.0, -2.0])
-def test_shaft_tilt_shifts_the_hover_attitude_by_the_tilt(get_trim, tilt_deg):
+def test_shaft_tilt_shifts_the_hover_attitude_by_the_tilt(tilt_deg):
     """In hover, with the hub on the CG's vertical at the CG (so that tilting the body
     moves no force line), a shaft tilted forward by tau is flown with the body pitched up
     by tau: the rotor then sits in the air exactly as before. What is left is the tail

@@ -114,3 +114,73 @@ def test_frozen_kernel_flap_equation_has_no_angular_acceleration():
                 xdot[C.IBETA_DOT + k], *x[C.IP:C.IP + 3], 0.0, 0.0, 0.0, p.Omega, p.e_R,
                 p.K_beta, p.S_beta, p.I_beta)
         assert abs(res) < 1e-10 * scale, (k, res)
+
+
+@functools.lru_cache(maxsize=None)
+def _blade_hub_loads():
+    """Force and moment about the CG that one blade's motion relative to the body puts on
+    the body: -int (r_rel'' + 2 omega x r_rel') dm and the moment of that at h + r_rel
+    (body-frame derivatives; the rigid-body share is in the helicopter's mass and
+    inertia, eq. 6-7)."""
+    t, rho_, Om, eR, az0, m, S, I, hx, hy, hz = sp.symbols(
+        "t rho Omega eR az0 m S I hx hy hz", real=True)
+    beta = sp.Function("beta")(t)
+    az = Om * t + az0
+    e_r = sp.Matrix([-sp.cos(az), sp.sin(az), 0])
+    e_up = sp.Matrix([0, 0, -1])
+    pos = eR * e_r + rho_ * (sp.cos(beta) * e_r + sp.sin(beta) * e_up)
+    P_, Q_, R_ = sp.symbols("P Q R")
+    w = sp.Matrix([P_, Q_, R_])
+    acc = pos.diff(t, 2) + 2 * w.cross(pos.diff(t))
+    h = sp.Matrix([hx, hy, hz])
+    moment = (h + pos).cross(-acc)
+    masses = {0: m, 1: S, 2: I}
+
+    def integrate(expr):
+        poly = sp.Poly(sp.expand(expr), rho_)
+        return sum(c * masses[k[0]] for k, c in zip(poly.monoms(), poly.coeffs()))
+
+    F = [integrate(-acc[i]) for i in range(3)]
+    M = [integrate(moment[i]) for i in range(3)]
+    b0, b1, b2 = sp.symbols("b0 b1 b2")
+    subs = [(beta.diff(t, 2), b2), (beta.diff(t), b1), (beta, b0)]
+    FM = [e.subs(subs).subs(t, 0) for e in F + M]
+    return sp.lambdify((az0, b0, b1, b2, P_, Q_, R_, Om, eR, m, S, I, hx, hy, hz), FM)
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_kernel_body_equations_carry_the_blade_loads(seed):
+    """No air, body at rest in translation and level: the kernel's u', v', w' and
+    p', q', r' must satisfy eq. (6)-(7) with the four blades' relative-motion loads from
+    the symbolic derivation, using the kernel's own beta''."""
+    heli = load_helicopter()
+    p = with_values(kernel_params(heli, C.UNIFORM), rho=0.0)
+    rng = np.random.default_rng(seed)
+    x = np.zeros(C.N_STATES)
+    x[C.IP:C.IP + 3] = rng.normal(scale=0.5, size=3)
+    x[C.IBETA:C.IBETA + 4] = rng.normal(scale=0.08, size=4)
+    x[C.IBETA_DOT:C.IBETA_DOT + 4] = rng.normal(scale=2.0, size=4)
+    x[C.IAZIMUTH] = rng.uniform(0, 2 * math.pi)
+    xdot, aux, wk = work_arrays()
+    derivatives(x, np.zeros(4), p.record[0], False, xdot, aux, wk)
+    loads = _blade_hub_loads()
+    F = np.zeros(3)
+    M = np.zeros(3)
+    for k in range(4):
+        fm = loads(x[C.IAZIMUTH] + k * math.pi / 2, x[C.IBETA + k], x[C.IBETA_DOT + k],
+                   xdot[C.IBETA_DOT + k], *x[C.IP:C.IP + 3], p.Omega, p.e_R, p.m_b,
+                   p.S_beta, p.I_beta, p.hub_x, p.hub_y, p.hub_z)
+        F += fm[:3]
+        M += fm[3:]
+    # eq. (6) at rest and level: m (u', v', w' - g) = (X, Y, Z)
+    acc = xdot[C.IU:C.IU + 3] - [0.0, 0.0, p.g]
+    scale_F = p.m_b * p.R * p.Omega ** 2 * 0.1        # size of the blade loads
+    np.testing.assert_allclose(p.mass * acc, F, rtol=0, atol=1e-10 * scale_F)
+    # eq. (7): J omega' - G(omega) = (L, M, N), written out by hand
+    pp, qq, rr = x[C.IP:C.IP + 3]
+    pd, qd, rd = xdot[C.IP:C.IP + 3]
+    lhs = np.array([p.Ixx * pd - p.Ixz * rd - (p.Iyy - p.Izz) * rr * qq - p.Ixz * pp * qq,
+                    p.Iyy * qd - (p.Izz - p.Ixx) * rr * pp - p.Ixz * (rr * rr - pp * pp),
+                    p.Izz * rd - p.Ixz * pd - (p.Ixx - p.Iyy) * pp * qq + p.Ixz * rr * qq])
+    np.testing.assert_allclose(lhs, M, rtol=0, atol=1e-10 * scale_F * p.R)
+    assert np.max(np.abs(M)) > 1e-3 * scale_F * p.R      # the loads are exercised

@@ -1,0 +1,105 @@
+"""Main-rotor blade-element loads through the kernel against closed-form integrals.
+
+A still rotor with the blades unflapped (beta = 0, beta' = 0) and a uniform induced
+inflow lambda: each element at r (fraction of R) sees U_T = Omega R (r + mu sin psi) and
+U_P = lambda Omega R, so with the model's linear lift and constant profile drag
+
+    C_T = (sigma a / 2) int_rc^1 [theta(r) (r^2 + mu^2/2) - lambda r] dr      (4 blades:
+          the instantaneous sum equals the azimuthal mean up to the 3rd harmonic)
+    Q   = N_b 1/2 rho c (Omega R)^2 R int_rc^1 [a (theta r lambda - lambda^2) + delta r^2] r dr
+    M_k = 1/2 rho c a (Omega R)^2 R int_rc^1 (r - e) [theta(r) r^2 - lambda r] dr   (hover)
+
+and, unflapped and still, each blade's flap acceleration is M_k / I_beta. The integrals
+are done by scipy's quad here, not by the model's Gauss rule. Tolerance 1e-10: both sides
+are exact quadratures of polynomials, round-off only.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.integrate
+
+from heli_fmu import conventions as C
+from heli_fmu.config import load_helicopter
+from heli_fmu.dynamics import derivatives, work_arrays
+from heli_fmu.kernel_params import kernel_params
+
+HELI = load_helicopter()
+MR = HELI.main_rotor
+P = kernel_params(HELI, C.UNIFORM)
+LAM = 0.06
+RTOL = 1e-10
+
+
+def _quad(f):
+    return scipy.integrate.quad(f, MR.root_cutout, 1.0, epsabs=1e-15, epsrel=1e-13)[0]
+
+
+def _theta(theta_ref):
+    return lambda r: theta_ref + MR.twist * (r - MR.pitch_reference_radius)
+
+
+def _kernel(u=0.0, controls=(math.radians(8.0), 0.0, 0.0, 0.12), azimuth=0.3, frozen=True):
+    x = np.zeros(C.N_STATES)
+    x[C.IU] = u
+    x[C.ILAMBDA] = LAM
+    x[C.IAZIMUTH] = azimuth
+    xdot, aux, wk = work_arrays()
+    derivatives(x, np.array(controls), P.record[0], frozen, xdot, aux, wk)
+    return xdot, aux
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.1, 0.25])
+def test_thrust_of_an_unflapped_rotor(mu):
+    th = _theta(math.radians(8.0))
+    C_T = 0.5 * MR.solidity * MR.lift_slope * _quad(
+        lambda r: th(r) * (r * r + 0.5 * mu * mu) - LAM * r)
+    for az in (0.0, 0.3, 1.1):
+        _, aux = _kernel(u=mu * MR.tip_speed, azimuth=az)
+        assert aux[C.A_CT] == pytest.approx(C_T, rel=RTOL)
+
+
+def test_torque_and_flap_moment_of_an_unflapped_rotor_in_hover():
+    th = _theta(math.radians(8.0))
+    rho = HELI.atmosphere.density
+    k = 0.5 * rho * MR.chord * MR.tip_speed ** 2 * MR.radius
+    Q = 4 * k * MR.radius * _quad(
+        lambda r: (MR.lift_slope * (th(r) * r * LAM - LAM ** 2) + MR.profile_drag * r * r) * r)
+    M = k * MR.radius * MR.lift_slope * _quad(
+        lambda r: (r - MR.hinge_offset) * (th(r) * r * r - LAM * r))
+    xdot, aux = _kernel()
+    # the reported torque is the drag's moment against the rotation: positive
+    assert aux[C.A_QMR] == pytest.approx(Q, rel=RTOL)
+    assert Q > 0
+    np.testing.assert_allclose(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], M / P.I_beta, rtol=RTOL)
+    # axisymmetric: no hub moments
+    assert abs(aux[C.A_CL]) < 1e-12 and abs(aux[C.A_CM]) < 1e-12
+
+
+def test_cyclic_pitch_gives_a_once_per_rev_flap_moment():
+    """theta_1s sin(psi): blade k's moment is M(theta_0 + theta_1s sin psi_k)."""
+    th1s = math.radians(2.0)
+    az = 0.3
+    xdot, _ = _kernel(controls=(math.radians(8.0), 0.0, th1s, 0.12), azimuth=az)
+    k = 0.5 * HELI.atmosphere.density * MR.chord * MR.tip_speed ** 2 * MR.radius ** 2
+    for b in range(4):
+        psi = az + b * math.pi / 2
+        th = _theta(math.radians(8.0) + th1s * math.sin(psi))
+        M = k * MR.lift_slope * _quad(lambda r: (r - MR.hinge_offset) * (th(r) * r * r - LAM * r))
+        assert xdot[C.IBETA_DOT + b] == pytest.approx(M / P.I_beta, rel=RTOL)
+
+
+def test_collective_step_heave_reaction_of_the_flapping_blades():
+    """The instant of a collective step, blades unflapped and the body free: the hinges pass
+    on the lift change dT less the inertial reaction S_beta dM / I_beta of the blades that
+    start to flap (their body-coupling terms cancel over four blades), so
+    w' = -N_b (dT - S_beta dM / I_beta) / m exactly."""
+    d = math.radians(0.5)
+    k = 0.5 * HELI.atmosphere.density * MR.chord * MR.lift_slope * MR.tip_speed ** 2 * MR.radius
+    dT = k * d * _quad(lambda r: r * r)
+    dM = k * MR.radius * d * _quad(lambda r: (r - MR.hinge_offset) * r * r)
+    a, _ = _kernel(frozen=False)
+    b, _ = _kernel(controls=(math.radians(8.0) + d, 0.0, 0.0, 0.12), frozen=False)
+    expected = -4 * (dT - P.S_beta * dM / P.I_beta) / P.mass
+    assert b[C.IW] - a[C.IW] == pytest.approx(expected, rel=1e-9)
