@@ -148,12 +148,16 @@ def _blade_hub_loads():
     return sp.lambdify((az0, b0, b1, b2, P_, Q_, R_, Om, eR, m, S, I, hx, hy, hz), FM)
 
 
-@pytest.mark.parametrize("seed", [0, 3])
-def test_kernel_body_equations_carry_the_blade_loads(seed):
+@pytest.mark.parametrize("seed,tilt_deg", [(0, 0.0), (3, 0.0), (4, 5.0)])
+def test_kernel_body_equations_carry_the_blade_loads(seed, tilt_deg):
     """No air, body at rest in translation and level: the kernel's u', v', w' and
     p', q', r' must satisfy eq. (6)-(7) with the four blades' relative-motion loads from
-    the symbolic derivation, using the kernel's own beta''."""
-    heli = load_helicopter()
+    the symbolic derivation, using the kernel's own beta''. With a tilted shaft the
+    derivation is done in hub axes (omega and h turned by R^T) and its loads turned back."""
+    tau = math.radians(tilt_deg)
+    heli = load_helicopter().replace({"main_rotor.shaft_tilt": tau})
+    R = np.array([[math.cos(tau), 0, -math.sin(tau)], [0, 1, 0],
+                  [math.sin(tau), 0, math.cos(tau)]])
     p = with_values(kernel_params(heli, C.UNIFORM), rho=0.0)
     rng = np.random.default_rng(seed)
     x = np.zeros(C.N_STATES)
@@ -166,12 +170,14 @@ def test_kernel_body_equations_carry_the_blade_loads(seed):
     loads = _blade_hub_loads()
     F = np.zeros(3)
     M = np.zeros(3)
+    w_h = R.T @ x[C.IP:C.IP + 3]
+    h_h = R.T @ np.array([p.hub_x, p.hub_y, p.hub_z])
     for k in range(4):
         fm = loads(x[C.IAZIMUTH] + k * math.pi / 2, x[C.IBETA + k], x[C.IBETA_DOT + k],
-                   xdot[C.IBETA_DOT + k], *x[C.IP:C.IP + 3], p.Omega, p.e_R, p.m_b,
-                   p.S_beta, p.I_beta, p.hub_x, p.hub_y, p.hub_z)
-        F += fm[:3]
-        M += fm[3:]
+                   xdot[C.IBETA_DOT + k], *w_h, p.Omega, p.e_R, p.m_b,
+                   p.S_beta, p.I_beta, *h_h)
+        F += R @ np.array(fm[:3], dtype=float)
+        M += R @ np.array(fm[3:], dtype=float)
     # eq. (6) at rest and level: m (u', v', w' - g) = (X, Y, Z)
     acc = xdot[C.IU:C.IU + 3] - [0.0, 0.0, p.g]
     scale_F = p.m_b * p.R * p.Omega ** 2 * 0.1        # size of the blade loads

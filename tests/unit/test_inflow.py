@@ -30,6 +30,9 @@ def test_drees_kc_equals_the_paper_form_and_is_finite_in_hover():
         assert k_c == pytest.approx(paper, rel=1e-12)
         assert k_s == -2 * mu
     assert drees_coefficients(0.0, 0.05) == (0.0, 0.0)
+    # k_c carries the factor mu: zero in hover whatever the inflow (windmill, lambda < 0)
+    assert drees_coefficients(0.0, -0.05) == (0.0, 0.0)
+    assert drees_coefficients(0.0, 0.0) == (0.0, 0.0)
 
 
 def _steady(CT_, CL, CM, mu, mu_z):

@@ -23,9 +23,11 @@ def test_gravity_components_pitched_and_rolled():
 
 def test_coriolis_terms_of_eq_6():
     # u' = -(w q - v r), v' = -(u r - w p), w' = -(v p - u q)
-    du, dv, dw = translational_rates(10, 2, 3, 0.1, 0.2, 0.3, 0, 0, 0, 0, 0, 1.0, 0.0)
-    assert (du, dv, dw) == pytest.approx((-(3 * .2 - 2 * .3), -(10 * .3 - 3 * .1),
-                                          -(2 * .1 - 10 * .2)))
+    # numbers for which no bracket vanishes (3 * 0.2 - 2 * 0.3 would)
+    du, dv, dw = translational_rates(10, 2, 3, 0.1, 0.2, 0.5, 0, 0, 0, 0, 0, 1.0, 0.0)
+    assert (du, dv, dw) == pytest.approx((-(3 * .2 - 2 * .5), -(10 * .5 - 3 * .1),
+                                          -(2 * .1 - 10 * .2)), rel=1e-14)
+    assert min(abs(du), abs(dv), abs(dw)) > 0.3
 
 
 def test_moment_equations_7_with_product_of_inertia():

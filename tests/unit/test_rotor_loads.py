@@ -103,3 +103,22 @@ def test_collective_step_heave_reaction_of_the_flapping_blades():
     b, _ = _kernel(controls=(math.radians(8.0) + d, 0.0, 0.0, 0.12), frozen=False)
     expected = -4 * (dT - P.S_beta * dM / P.I_beta) / P.mass
     assert b[C.IW] - a[C.IW] == pytest.approx(expected, rel=1e-9)
+
+
+def test_cyclic_inflow_enters_each_blade_at_its_azimuth():
+    """lambda(r, psi) = lambda_0 + r (lambda_1c cos psi + lambda_1s sin psi) (hub axes)."""
+    lam1c, lam1s, az = 0.012, -0.02, 0.3
+    x = np.zeros(C.N_STATES)
+    x[C.ILAMBDA:C.ILAMBDA + 3] = [LAM, lam1c, lam1s]
+    x[C.IAZIMUTH] = az
+    xdot, aux, wk = work_arrays()
+    th0 = math.radians(8.0)
+    derivatives(x, np.array([th0, 0.0, 0.0, 0.12]), P.record[0], True, xdot, aux, wk)
+    k = 0.5 * HELI.atmosphere.density * MR.chord * MR.tip_speed ** 2 * MR.radius ** 2
+    th = _theta(th0)
+    for b in range(4):
+        psi = az + b * math.pi / 2
+        lam = lambda r: LAM + r * (lam1c * math.cos(psi) + lam1s * math.sin(psi))
+        M = k * MR.lift_slope * _quad(lambda r: (r - MR.hinge_offset) * (th(r) * r * r
+                                                                         - lam(r) * r))
+        assert xdot[C.IBETA_DOT + b] == pytest.approx(M / P.I_beta, rel=RTOL)
