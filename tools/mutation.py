@@ -22,8 +22,10 @@ Test sets (the mutant is killed when the command fails):
   directory for every mutant (numba's on-disk cache is keyed on each file's time stamp, so a
   compiled caller in another file would otherwise keep the unmutated callee); about
   4-5 minutes a mutant.
-* ``survivors``: for a session already run (``--resume DIR``), run the default run's
-  physics tests, compiled, on the fast set's survivors only.
+* ``survivors``: for a session already run (``--resume DIR``), run its survivors only
+  again, against the test set given by ``--survivor-tests`` (``fast`` as above, or
+  ``physics``: the default run's unit, regression and integration tests, compiled with a
+  fresh numba cache, about a minute a mutant).
 
 Needs the test extra (``pip install -e ".[test]"``: cosmic-ray, sympy).
 """
@@ -185,6 +187,7 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=None,
                     help="seconds per mutant (default 120 fast, 900 otherwise)")
     ap.add_argument("--resume", help="a previous report dir (for --tests survivors)")
+    ap.add_argument("--survivor-tests", choices=("fast", "physics"), default="fast")
     ap.add_argument("--sample", type=int, default=1, metavar="N",
                     help="run a seeded random 1/N of the mutants (default: all)")
     args = ap.parse_args(argv)
@@ -199,7 +202,8 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="heli_fmu_mutation_") as tmp:
         work = Path(tmp)
         copy_checkout(work)
-        script = runner_script(work, args.tests)
+        script = runner_script(work, args.survivor_tests if args.tests == "survivors" and
+                               args.survivor_tests == "fast" else args.tests)
         cfg = write_config(work, script, modules, timeout)
         session = report / "session.sqlite"
         if args.tests == "survivors":
