@@ -59,6 +59,7 @@ def test_clockwise_rotor_trims_as_the_mirror_image(inflow, mu):
     h = load_helicopter()
     ccw = HelicopterModel(h, inflow).trim(FlightCondition(mu))
     cw = HelicopterModel(h.replace({"main_rotor.rotation": -1}), inflow).trim(FlightCondition(mu))
+    # mirror images solve the same equations: equal to the trim's convergence (1e-8 rad)
     assert max(abs(ccw.controls - cw.controls)) < 1e-8
     assert cw.theta == pytest.approx(ccw.theta, abs=1e-8)
     assert cw.phi == pytest.approx(-ccw.phi, abs=1e-8)

@@ -25,6 +25,8 @@ def test_in_vacuo_flap_frequency_is_nu_beta():
     xdot, aux, wk = work_arrays()
     derivatives(x, np.zeros(4), p.record[0], True, xdot, aux, wk)
     nu = math.sqrt(-xdot[C.IBETA_DOT] / x[C.IBETA]) / p.Omega
+    # the spring is set from nu_beta in closed form; beta = 1e-6 makes the non-linear
+    # (sin beta) part 1e-13: rel 1e-6 is round-off in sqrt of a 1e-4 ratio with margin
     assert nu == pytest.approx(1.09, rel=1e-6)
 
 
@@ -90,5 +92,6 @@ def test_four_gauss_stations_integrate_the_span_exactly(inflow):
     a, b = work_arrays(), work_arrays()
     derivatives(x, u, p4.record[0], False, *a)
     derivatives(x, u, p16.record[0], False, *b)
+    # exact quadrature both ways: round-off of sums of O(1e5) N terms
     np.testing.assert_allclose(a[0], b[0], rtol=1e-11, atol=1e-11)
     np.testing.assert_allclose(a[1], b[1], rtol=1e-11, atol=1e-13)

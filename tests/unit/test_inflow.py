@@ -14,6 +14,8 @@ CT = 0.0056
 
 
 def test_momentum_inflow_hover_and_forward_flight():
+    # Newton to |step| < 1e-15 on lambda ~ 0.05: rel 1e-12 is round-off. Glauert's high-
+    # speed limit holds to O((lambda / mu)^2) = 3e-4 at mu = 0.4: bound 1e-3.
     assert momentum_inflow(CT, 0.0, 0.0) == pytest.approx(math.sqrt(CT / 2), rel=1e-12)
     for mu, mu_z in [(0.05, 0.0), (0.1, 0.01), (0.3, 0.02)]:
         li = momentum_inflow(CT, mu, mu_z)
@@ -44,6 +46,7 @@ def _steady(CT_, CL, CM, mu, mu_z):
 
 
 def test_pitt_peters_steady_hover_is_momentum_theory():
+    # fsolve to xtol 1e-14 on states ~ 0.05: rel 1e-10 leaves a margin of 100
     lam0, lam1c, lam1s = _steady(CT, 0.0, 0.0, 0.0, 0.0)
     assert lam0 == pytest.approx(math.sqrt(CT / 2), rel=1e-10)
     assert abs(lam1c) < 1e-14 and abs(lam1s) < 1e-14

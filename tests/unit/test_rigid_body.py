@@ -1,4 +1,5 @@
-"""Eq. (6)-(8) against hand-derived cases."""
+"""Eq. (6)-(8) against hand-derived cases. pytest.approx's default (rel 1e-6) and exact
+equality are round-off bounds here: each value is a few products of O(1-1e4) numbers."""
 
 import math
 
