@@ -31,3 +31,27 @@ def test_dynamic_inflow_trim_is_the_published_steady_pitt_peters_solution(get_tr
     np.testing.assert_allclose(ours, steady, rtol=0, atol=5e-6 * lam0)
     # forward flight: the longitudinal inflow gradient is large and positive
     assert a["lambda_1c"] > 0.5 * lam0
+
+
+@pytest.mark.parametrize("inflow,mu,turn_deg_s", [("dynamic", 0.3, 0.0),
+                                                  ("dynamic", 0.2, 23.4),
+                                                  ("updated_drees", 0.2, -23.4)])
+def test_trimmed_state_is_level_flight_at_the_airspeed_and_turn_rate(get_trim, get_model,
+                                                                     inflow, mu, turn_deg_s):
+    """The trim's body state, turned to earth axes by eq. (8)'s Euler angles: no vertical
+    speed, horizontal speed mu Omega R, heading rate the turn rate. Round-off (1e-9)."""
+    from heli_fmu.rigid_body import attitude_rates, earth_velocity
+    op = get_trim(inflow, mu, math.radians(turn_deg_s))
+    p = get_model(inflow).params
+    u, v, w, pp, q, r, theta, phi = op.x0[:8]
+    xe, ye, ze = earth_velocity(u, v, w, theta, phi, 0.0)
+    V = mu * p.Omega * p.R
+    assert abs(ze) < 1e-9 * V
+    assert math.hypot(xe, ye) == pytest.approx(V, rel=1e-9)
+    assert abs(v) < 1e-9 * V                           # no sideslip
+    dtheta, dphi, dpsi = attitude_rates(pp, q, r, theta, phi)
+    assert dpsi == pytest.approx(math.radians(turn_deg_s), abs=1e-9)
+    assert abs(dtheta) < 1e-9 and abs(dphi) < 1e-9
+    if turn_deg_s:
+        # coordinated turn: bank tan(phi) ~ V psi' / g, to the side of the turn
+        assert np.sign(phi) == np.sign(turn_deg_s)
