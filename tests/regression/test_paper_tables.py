@@ -213,3 +213,50 @@ def test_collective_flap_mode_frequency(get_model, get_trim):
     assert abs(hz - PAPER["flap"]["collective_mode_hz"]) <= 0.27, hz
     # undamped frequency is nu_beta Omega raised by the aerodynamic stiffness only a little
     assert abs(ev[0]) == pytest.approx(1.09 * Om, rel=0.02)
+
+
+def test_low_frequency_cyclic_flap_mode(get_model, get_trim):
+    """Section 4.2: "the fixed frame low frequency cyclic flap mode is found to be 1.47 Hz
+    (from beta_1s)", a time response with the body free. The model's hover rotor-body
+    system in multi-blade coordinates (8 body states, 4 flap coordinates and their rates,
+    Drees inflow held) has one oscillatory mode between 1 and 5 Hz, the regressing flap
+    mode coupled with the body: 2.89 Hz. A named disagreement of 1.42 Hz
+    (docs/validation.md), bound 1.25 x: 1.78 Hz."""
+    model, op = get_model("drees"), get_trim("drees")
+    p, x0 = model.params, op.x0
+    Om = p.Omega
+
+    def f(z):
+        x = x0.copy()
+        x[C.IAZIMUTH] = 0.0
+        x[:8] = z[:8]
+        zc, zd = z[8:12], z[12:16]
+        beta, rates = np.empty(4), np.empty(4)
+        from_mbc(zc, 0.0, beta)
+        from_mbc(np.array([zd[0], zd[1] + Om * zc[2], zd[2] - Om * zc[1], zd[3]]), 0.0, rates)
+        x[C.IBETA:C.IBETA + 4] = beta
+        x[C.IBETA_DOT:C.IBETA_DOT + 4] = rates
+        xdot, aux, wk = work_arrays()
+        derivatives(x, op.controls, p.record[0], False, xdot, aux, wk)
+        m = np.empty(4)
+        to_mbc(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, m)
+        return np.array([*xdot[:8], *zd, m[0], m[1] - 2 * Om * zd[2] + Om ** 2 * zc[1],
+                         m[2] + 2 * Om * zd[1] + Om ** 2 * zc[2], m[3]])
+
+    z0 = np.zeros(16)
+    z0[:8] = x0[:8]
+    mb, rb = np.empty(4), np.empty(4)
+    to_mbc(x0[C.IBETA:C.IBETA + 4], 0.0, mb)
+    to_mbc(x0[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, rb)
+    z0[8:12] = mb
+    z0[12:16] = [rb[0], rb[1] - Om * mb[2], rb[2] + Om * mb[1], rb[3]]
+    f0 = f(z0)
+    A = np.empty((16, 16))
+    for j in range(16):
+        z = z0.copy()
+        z[j] += 1e-7
+        A[:, j] = (f(z) - f0) / 1e-7
+    hz = np.abs(np.linalg.eigvals(A).imag) / (2 * math.pi)
+    low = np.unique(np.round(hz[(hz > 1.0) & (hz < 5.0)], 6))
+    assert len(low) == 1, hz
+    assert abs(low[0] - PAPER["flap"]["cyclic_mode_hz"]) <= 1.78, low
