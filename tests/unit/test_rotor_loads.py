@@ -122,3 +122,38 @@ def test_cyclic_inflow_enters_each_blade_at_its_azimuth():
         M = k * MR.lift_slope * _quad(lambda r: (r - MR.hinge_offset) * (th(r) * r * r
                                                                          - lam(r) * r))
         assert xdot[C.IBETA_DOT + b] == pytest.approx(M / P.I_beta, rel=RTOL)
+
+
+@pytest.mark.parametrize("frozen", [True, False])
+def test_lateral_cyclic_step_initial_roll_acceleration(frozen):
+    """The instant of a theta_1s step, hover, blades unflapped: blade k's lift and hinge
+    moment change by dT sin psi_k and dM sin psi_k. The hinge passes no moment yet (no
+    flap, spring unloaded) but its shear dT - S_beta dM / I_beta acts at the hinge offset
+    e R: a rolling moment L = -2 e R (dT - S_beta dM / I_beta) about the hub (n_x =
+    -sin psi for blade k), and no vertical force (the sines sum to zero). For this
+    blade the shear is negative, so the first roll is to the right, against the steady
+    response. The in-plane (induced) drag -1/2 rho c a theta U_T U_P changes too, by
+    sin psi_k along each blade's e_t = (sin psi, cos psi, 0): an H force
+    X = -2 (1/2 rho c a Omega^2 R^3) lambda d int r dr, which pitches the body through
+    the hub height (M = z_hub X). With the body held (trim inner loop) the rigid inertia takes it; with the
+    body free, the blades, which do not follow a roll acceleration, take 2 c^2 / I_beta
+    (c = I_beta + S_beta e R) out of Ixx and Iyy (sum of n n^T over four blades:
+    2 diag(1, 1, 0)). Round-off tolerance."""
+    d = math.radians(0.5)
+    k = 0.5 * HELI.atmosphere.density * MR.chord * MR.lift_slope * MR.tip_speed ** 2 * MR.radius
+    dT = k * d * _quad(lambda r: r * r)
+    dM = k * MR.radius * d * _quad(lambda r: (r - MR.hinge_offset) * r * r)
+    L0 = -2 * P.e_R * (dT - P.S_beta * dM / P.I_beta)
+    assert L0 > 0
+    X = -2 * k * LAM * d * _quad(lambda r: r)
+    c = P.I_beta + P.S_beta * P.e_R
+    removed = 0.0 if frozen else 2 * c * c / P.I_beta
+    Ixx, Iyy = P.Ixx - removed, P.Iyy - removed
+    det = Ixx * P.Izz - P.Ixz ** 2
+    a, _ = _kernel(frozen=frozen)
+    b, _ = _kernel(controls=(math.radians(8.0), 0.0, d, 0.12), frozen=frozen)
+    dw = b[C.IP:C.IP + 3] - a[C.IP:C.IP + 3]
+    np.testing.assert_allclose(dw, [P.Izz * L0 / det, P.hub_z * X / Iyy, P.Ixz * L0 / det],
+                               rtol=1e-9)
+    np.testing.assert_allclose(b[C.IU:C.IU + 3] - a[C.IU:C.IU + 3], [X / P.mass, 0.0, 0.0],
+                               rtol=1e-9, atol=1e-9 * abs(X / P.mass))
