@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.optimize
 
-from heli_fmu.inflow.drees import drees_coefficients
+from heli_fmu.inflow.drees import drees_coefficients, drees_harmonics
 from heli_fmu.inflow.momentum import momentum_inflow
 from heli_fmu.inflow.pitt_peters import pitt_peters_rates
 
@@ -173,7 +173,7 @@ def test_updated_drees_inflow_in_the_kernel_is_momentum_theory_of_the_instant():
     x[C.IBETA:C.IBETA + 4] = [0.04, 0.05, 0.03, 0.045]
     x[C.IAZIMUTH] = 0.4
     xdot, aux, wk = work_arrays()
-    derivatives(x, np.radians([8.0, 1.5, -2.0, 8.0]), p.record[0], False, xdot, aux, wk)
+    derivatives(x, np.radians([8.0, 1.5, -2.0, 7.0]), p.record[0], False, xdot, aux, wk)
     mu, mu_z, lam0 = aux[C.A_MU], aux[C.A_MUZ], aux[C.A_LAM0]
     tip = p.Omega * p.R
     assert mu == pytest.approx(40.0 / tip, rel=1e-12)
@@ -184,3 +184,17 @@ def test_updated_drees_inflow_in_the_kernel_is_momentum_theory_of_the_instant():
     k_c = 4 / 3 * ((1 - 1.8 * mu ** 2) * V / mu - (mu_z + lam0) / mu)   # notes' first form
     assert aux[C.A_LAM1C] == pytest.approx(lam0 * k_c, rel=1e-10)
     assert aux[C.A_LAM1S] == pytest.approx(lam0 * -2 * mu, rel=1e-10)
+
+
+def test_drees_harmonics_are_lambda_0_times_the_coefficients_turned_to_hub_axes():
+    """lambda_1c, lambda_1s = lambda_0 (k_c, k_s) at the total inflow mu_z + lambda_0, in
+    wind axes; turned by the wind azimuth (cos, sin) = (0.6, 0.8) into hub axes."""
+    lam0, mu, mu_z = 0.03, 0.15, 0.01
+    k_c, k_s = drees_coefficients(mu, mu_z + lam0)
+    assert drees_harmonics(lam0, mu, mu_z, 1.0, 0.0) == pytest.approx(
+        (lam0 * k_c, lam0 * k_s), rel=1e-14)
+    c, s = 0.6, 0.8
+    lc, ls = drees_harmonics(lam0, mu, mu_z, c, s)
+    # lambda_0 [k_c cos(psi - psi_w) + k_s sin(psi - psi_w)] expanded in cos psi, sin psi
+    assert (lc, ls) == pytest.approx((lam0 * (k_c * c - k_s * s), lam0 * (k_c * s + k_s * c)),
+                                     rel=1e-14)

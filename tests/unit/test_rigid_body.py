@@ -56,3 +56,14 @@ def test_earth_velocity_is_a_rotation():
     v = np.array(earth_velocity(10., 2., -1., 0.2, -0.3, 1.1))
     assert np.linalg.norm(v) == pytest.approx(math.sqrt(105.))
     assert earth_velocity(10., 0, 0, 0, 0, math.pi / 2) == pytest.approx((0, 10., 0), abs=1e-12)
+
+
+def test_solve3_on_a_full_matrix():
+    """Cramer's rule against LAPACK on matrices with no zero entry (the inertia matrix has
+    zeros that would hide terms): round-off of a condition number ~10 system."""
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        A = rng.normal(size=(3, 3)) + 3 * np.eye(3)
+        b = rng.normal(size=3)
+        x = solve3(*A.ravel(), *b)
+        np.testing.assert_allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-13)

@@ -150,8 +150,14 @@ def test_lateral_cyclic_step_initial_roll_acceleration(frozen):
     removed = 0.0 if frozen else 2 * c * c / P.I_beta
     Ixx, Iyy = P.Ixx - removed, P.Iyy - removed
     det = Ixx * P.Izz - P.Ixz ** 2
-    a, _ = _kernel(frozen=frozen)
-    b, _ = _kernel(controls=(math.radians(8.0), 0.0, d, 0.12), frozen=frozen)
+    a, aux_a = _kernel(frozen=frozen)
+    b, aux_b = _kernel(controls=(math.radians(8.0), 0.0, d, 0.12), frozen=frozen)
+    # the aerodynamic hub moment (Pitt-Peters forcing): lift on the advancing side rolls
+    # left, C_L = -2 (1/2 rho c a Omega^2 R^4) d int r^3 dr / (rho A (Omega R)^2 R)
+    norm = HELI.atmosphere.density * MR.disc_area * MR.tip_speed ** 2 * MR.radius
+    assert aux_b[C.A_CL] - aux_a[C.A_CL] == pytest.approx(
+        -2 * k * MR.radius * d * _quad(lambda r: r ** 3) / norm, rel=1e-9)
+    assert abs(aux_b[C.A_CM]) < 1e-12
     dw = b[C.IP:C.IP + 3] - a[C.IP:C.IP + 3]
     np.testing.assert_allclose(dw, [P.Izz * L0 / det, P.hub_z * X / Iyy, P.Ixz * L0 / det],
                                rtol=1e-9)
