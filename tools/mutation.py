@@ -209,9 +209,13 @@ def main(argv=None) -> int:
         if args.tests == "survivors":
             if not args.resume:
                 ap.error("--tests survivors needs --resume DIR")
-            previous = summarise(Path(args.resume) / "session.sqlite")
+            rerun = Path(args.resume) / "survivors_rerun.json"
+            if rerun.exists():          # a rerun of a rerun: its survivors
+                survivors = [r for r in json.loads(rerun.read_text()) if not r["killed"]]
+            else:
+                survivors = summarise(Path(args.resume) / "session.sqlite")["survivors"]
             rows = []
-            for s in previous["survivors"]:
+            for s in survivors:
                 apply_cmd = [cr, "apply", s["module"], s["operator"], str(s["occurrence"])]
                 subprocess.run(apply_cmd, cwd=work, check=True, capture_output=True)
                 p = subprocess.run([str(script)], cwd=work, capture_output=True, text=True,
