@@ -198,3 +198,40 @@ def test_drees_harmonics_are_lambda_0_times_the_coefficients_turned_to_hub_axes(
     # lambda_0 [k_c cos(psi - psi_w) + k_s sin(psi - psi_w)] expanded in cos psi, sin psi
     assert (lc, ls) == pytest.approx((lam0 * (k_c * c - k_s * s), lam0 * (k_c * s + k_s * c)),
                                      rel=1e-14)
+
+
+@pytest.mark.parametrize("rotation", [1.0, -1.0])
+def test_wind_azimuth_of_sideways_flight(rotation):
+    """Harmonics in wind axes take the advancing blade at az' = 90 deg. A counter-clockwise
+    rotor (azimuth 0 over the tail, 90 deg to the right) flying to the right: the blade
+    moving right is the one over the tail (az = 0), so the wind azimuth is -90 deg; for a
+    clockwise rotor, +90 deg. Flying forward: 0."""
+    from heli_fmu.inflow.momentum import wind_axes
+    assert wind_axes(0.1, 0.0, rotation) == pytest.approx((0.1, 1.0, 0.0))
+    assert wind_axes(0.0, 0.1, rotation) == pytest.approx((0.1, 0.0, -rotation))
+    mu, c, s = wind_axes(0.06, 0.08, rotation)
+    assert (mu, c, s) == pytest.approx((0.1, 0.6, -0.8 * rotation), rel=1e-14)
+
+
+def test_updated_drees_in_sideslip():
+    """Updated Drees with the wind from the side: lambda_0 still solves eq. (2) with the
+    reported thrust, and the harmonics are the Drees pair turned by the wind azimuth."""
+    from heli_fmu import conventions as C
+    from heli_fmu.config import load_helicopter
+    from heli_fmu.dynamics import derivatives, work_arrays
+    from heli_fmu.inflow.momentum import wind_axes
+    from heli_fmu.kernel_params import kernel_params
+    p = kernel_params(load_helicopter(), C.UPDATED_DREES)
+    x = np.zeros(C.N_STATES)
+    x[C.IU], x[C.IV], x[C.IW] = 30.0, 20.0, 1.0
+    x[C.IBETA:C.IBETA + 4] = [0.04, 0.05, 0.03, 0.045]
+    x[C.IAZIMUTH] = 0.4
+    xdot, aux, wk = work_arrays()
+    derivatives(x, np.radians([8.0, 1.5, -2.0, 7.0]), p.record[0], False, xdot, aux, wk)
+    mu, mu_z, lam0 = aux[C.A_MU], aux[C.A_MUZ], aux[C.A_LAM0]
+    assert lam0 == pytest.approx(aux[C.A_CT] / (2 * math.hypot(mu, mu_z + lam0)), rel=1e-10)
+    k_c, k_s = drees_coefficients(mu, mu_z + lam0)
+    tip = p.Omega * p.R
+    _, c, s = wind_axes(30.0 / tip, (20.0 + 0.0) / tip, 1.0)
+    assert aux[C.A_LAM1C] == pytest.approx(lam0 * (k_c * c - k_s * s), rel=1e-10)
+    assert aux[C.A_LAM1S] == pytest.approx(lam0 * (k_c * s + k_s * c), rel=1e-10)

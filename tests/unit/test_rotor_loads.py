@@ -163,3 +163,39 @@ def test_lateral_cyclic_step_initial_roll_acceleration(frozen):
                                rtol=1e-9)
     np.testing.assert_allclose(b[C.IU:C.IU + 3] - a[C.IU:C.IU + 3], [X / P.mass, 0.0, 0.0],
                                rtol=1e-9, atol=1e-9 * abs(X / P.mass))
+
+
+def test_longitudinal_cyclic_pitch_moment():
+    """theta_1c cos psi: more lift over the tail (psi = 0) pitches the nose down:
+    C_M = -2 (1/2 rho c a Omega^2 R^4) d int r^3 dr / (rho A (Omega R)^2 R), C_L = 0."""
+    d = math.radians(0.5)
+    k = 0.5 * HELI.atmosphere.density * MR.chord * MR.lift_slope * MR.tip_speed ** 2 * MR.radius
+    norm = HELI.atmosphere.density * MR.disc_area * MR.tip_speed ** 2 * MR.radius
+    _, a = _kernel()
+    _, b = _kernel(controls=(math.radians(8.0), d, 0.0, 0.12))
+    assert b[C.A_CM] - a[C.A_CM] == pytest.approx(
+        -2 * k * MR.radius * d * _quad(lambda r: r ** 3) / norm, rel=1e-9)
+    assert abs(b[C.A_CL]) < 1e-12
+
+
+def test_aerodynamic_flap_damping():
+    """A blade flapping up at beta' (hover, unflapped, still body) sees U_P grow by
+    (r - e) R beta': its hinge moment falls by 1/2 rho c a Omega R^4 beta'
+    int_rc^1 (r - e)^2 r dr (the Lock-number damping), on that blade only."""
+    bd = 0.3
+    x = np.zeros(C.N_STATES)
+    x[C.ILAMBDA] = LAM
+    x[C.IAZIMUTH] = 0.3
+    u = np.array([math.radians(8.0), 0.0, 0.0, 0.12])
+    xdot0, aux, wk = work_arrays()
+    derivatives(x, u, P.record[0], True, xdot0, aux, wk)
+    x[C.IBETA_DOT + 1] = bd
+    xdot1, aux, wk = work_arrays()
+    derivatives(x, u, P.record[0], True, xdot1, aux, wk)
+    rho = HELI.atmosphere.density
+    dM = -0.5 * rho * MR.chord * MR.lift_slope * MR.angular_speed * MR.radius ** 4 * bd \
+        * _quad(lambda r: (r - MR.hinge_offset) ** 2 * r)
+    dbdd = xdot1[C.IBETA_DOT:C.IBETA_DOT + 4] - xdot0[C.IBETA_DOT:C.IBETA_DOT + 4]
+    # the flap rate's Coriolis term with a still body is zero: aerodynamics only
+    np.testing.assert_allclose(dbdd, [0.0, dM / P.I_beta, 0.0, 0.0], rtol=1e-9,
+                               atol=1e-9 * abs(dM / P.I_beta))
