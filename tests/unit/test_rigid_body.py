@@ -1,4 +1,5 @@
-"""Eq. (6)-(8) against hand-derived cases."""
+"""Eq. (6)-(8) against hand-derived cases. pytest.approx's default (rel 1e-6) and exact
+equality are round-off bounds here: each value is a few products of O(1-1e4) numbers."""
 
 import math
 
@@ -23,9 +24,11 @@ def test_gravity_components_pitched_and_rolled():
 
 def test_coriolis_terms_of_eq_6():
     # u' = -(w q - v r), v' = -(u r - w p), w' = -(v p - u q)
-    du, dv, dw = translational_rates(10, 2, 3, 0.1, 0.2, 0.3, 0, 0, 0, 0, 0, 1.0, 0.0)
-    assert (du, dv, dw) == pytest.approx((-(3 * .2 - 2 * .3), -(10 * .3 - 3 * .1),
-                                          -(2 * .1 - 10 * .2)))
+    # numbers for which no bracket vanishes (3 * 0.2 - 2 * 0.3 would)
+    du, dv, dw = translational_rates(10, 2, 3, 0.1, 0.2, 0.5, 0, 0, 0, 0, 0, 1.0, 0.0)
+    assert (du, dv, dw) == pytest.approx((-(3 * .2 - 2 * .5), -(10 * .5 - 3 * .1),
+                                          -(2 * .1 - 10 * .2)), rel=1e-14)
+    assert min(abs(du), abs(dv), abs(dw)) > 0.3
 
 
 def test_moment_equations_7_with_product_of_inertia():
@@ -53,3 +56,14 @@ def test_earth_velocity_is_a_rotation():
     v = np.array(earth_velocity(10., 2., -1., 0.2, -0.3, 1.1))
     assert np.linalg.norm(v) == pytest.approx(math.sqrt(105.))
     assert earth_velocity(10., 0, 0, 0, 0, math.pi / 2) == pytest.approx((0, 10., 0), abs=1e-12)
+
+
+def test_solve3_on_a_full_matrix():
+    """Cramer's rule against LAPACK on matrices with no zero entry (the inertia matrix has
+    zeros that would hide terms): round-off of a condition number ~10 system."""
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        A = rng.normal(size=(3, 3)) + 3 * np.eye(3)
+        b = rng.normal(size=3)
+        x = solve3(*A.ravel(), *b)
+        np.testing.assert_allclose(x, np.linalg.solve(A, b), rtol=1e-12, atol=1e-13)
