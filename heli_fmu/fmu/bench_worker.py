@@ -21,8 +21,7 @@ constants, input law and input table come from that copy too. Timed, each round:
   the model description, instantiates and frees the instance every time).
 
 The body states of the FMU loop are checked against the native run (the same job must
-give the same answer). Prints one JSON line of medians, then leaves through os._exit
-(pythonfmu 0.7.0 can corrupt the heap at process exit).
+give the same answer). Prints one JSON line of medians.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""heli-fmu fmu-run / validate-fmu (in subprocesses: they leave through os._exit)."""
+"""heli-fmu fmu-run / validate-fmu, in subprocesses (what runs is the installed command)."""
 
 import csv
 import subprocess
