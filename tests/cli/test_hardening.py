@@ -1,4 +1,4 @@
-"""Hostile input to the command line (issue 14): output paths, sizes, signals, numbers.
+"""Hostile input to the command line: output paths, sizes, signals, numbers.
 
 Each test names the item it covers. Commands that could run away on a broken version
 (memory, time) run in a subprocess with a memory limit and a timeout."""

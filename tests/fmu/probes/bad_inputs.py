@@ -1,4 +1,4 @@
-"""python bad_inputs.py FMU OUT.json: every bad input of the issue against one FMU, in
+"""python bad_inputs.py FMU OUT.json: each kind of bad input against one FMU, in
 this fresh process (the FMU's bundled heli_fmu runs). After each Fatal the instance is
 only freed; at the end a new instance must still run."""
 
