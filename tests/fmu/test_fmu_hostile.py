@@ -1,4 +1,4 @@
-"""Hostile FMI use : every call sequence gets a status and a log line,
+"""Hostile FMI use: every call sequence gets a status and a log line,
 never a crash of the host. The fmpy probes run in fresh processes (a crash would be their
 exit status); resource locations are tried from the C host."""
 
