@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 from . import conventions as C
 from .config import Helicopter, load_helicopter
 from .kernel_params import DEFAULT_STATIONS, kernel_params
@@ -47,3 +49,27 @@ class HelicopterModel:
                  integrator: str = "rk4", inputs=(), output_interval=None) -> SimulationResult:
         return simulate(self.params, op, duration, azimuth_step_deg, integrator, inputs,
                         output_interval)
+
+
+class ModelCache:
+    """The last ``size`` HelicopterModels built, by a key of what they were built from
+    (a model is read-only once built, so hosts and workers can share one)."""
+
+    def __init__(self, size: int):
+        self._size = size
+        self._models: OrderedDict = OrderedDict()
+
+    def __len__(self) -> int:
+        return len(self._models)
+
+    def get(self, key, build) -> HelicopterModel:
+        """The model for ``key``, made by ``build()`` the first time (its errors pass)."""
+        model = self._models.get(key)
+        if model is None:
+            model = build()
+            self._models[key] = model
+            if len(self._models) > self._size:
+                self._models.popitem(last=False)
+        else:
+            self._models.move_to_end(key)
+        return model

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections import OrderedDict
 from operator import itemgetter
 
 import numpy as np
@@ -43,7 +42,7 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 from .. import __version__
 from .. import conventions as C
 from ..config import ConfigError, load_helicopter
-from ..model import HelicopterModel
+from ..model import HelicopterModel, ModelCache
 from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, SimulationDiverged
 from ..trim import FlightCondition, OperatingPoint, TrimError
 from . import interface as I
@@ -57,24 +56,16 @@ _REAL_SLOTS = {vr: (v.name, C.OUTPUT_NAMES.index(v.name) if v.causality == I.OUT
 #: not all are outputs (hosts read the same list every step)
 _OUTPUT_PICKERS: dict = {}
 _MAX_PICKERS = 256
-_MODEL_CACHE: OrderedDict = OrderedDict()
-_MODEL_CACHE_SIZE = 8
+_MODELS = ModelCache(8)
 
 
 def _cached_model(inflow: str, values: dict) -> HelicopterModel:
     """HelicopterModel for an inflow model and helicopter parameter values, built once per
     distinct set (ConfigError for values the data check refuses)."""
-    key = (inflow, tuple(values[n] for n in I.HELICOPTER_PARAMETERS))
-    model = _MODEL_CACHE.get(key)
-    if model is None:
+    def build():
         heli = load_helicopter().replace({n: values[n] for n in I.HELICOPTER_PARAMETERS})
-        model = HelicopterModel(heli, inflow=inflow)
-        _MODEL_CACHE[key] = model
-        if len(_MODEL_CACHE) > _MODEL_CACHE_SIZE:
-            _MODEL_CACHE.popitem(last=False)
-    else:
-        _MODEL_CACHE.move_to_end(key)
-    return model
+        return HelicopterModel(heli, inflow=inflow)
+    return _MODELS.get((inflow, tuple(values[n] for n in I.HELICOPTER_PARAMETERS)), build)
 
 
 def _one_picker(i):

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections import OrderedDict
 
 import numpy as np
 
@@ -19,25 +18,22 @@ from .. import conventions as C
 from ..config import ConfigError, Helicopter
 from .variables import DIVERGED, ERROR, NO_TRIM, OK
 
-_MODELS: OrderedDict = OrderedDict()
-_MODELS_KEPT = 16
+_MODELS = None                   # a ModelCache(16) per worker process, made at first use
 
 
 def model_for(helicopter: Helicopter, parameters: dict, inflow: str):
     """HelicopterModel of a helicopter with some parameters replaced (kept per worker)."""
-    from ..model import HelicopterModel
+    global _MODELS
+    from ..model import HelicopterModel, ModelCache
+    if _MODELS is None:
+        _MODELS = ModelCache(16)
     key = (helicopter.name, tuple(sorted(helicopter.parameters().items())),
            tuple(sorted(parameters.items())), inflow)
-    model = _MODELS.get(key)
-    if model is None:
+
+    def build():
         heli = helicopter.replace(parameters) if parameters else helicopter
-        model = HelicopterModel(heli, inflow=inflow)
-        _MODELS[key] = model
-        if len(_MODELS) > _MODELS_KEPT:
-            _MODELS.popitem(last=False)
-    else:
-        _MODELS.move_to_end(key)
-    return model
+        return HelicopterModel(heli, inflow=inflow)
+    return _MODELS.get(key, build)
 
 
 def operating_point(seed: dict, inflow: str):

@@ -135,7 +135,8 @@ def test_sweep_on_a_separate_scheduler_and_worker(compiled, write_spec, tmp_path
         assert_equals_serial(open_results(out), eigenvalues=False)
         with Client(address, timeout="30s") as c:
             # the points ran in the separate worker process: it holds their models
-            built = c.run(lambda: len(__import__("heli_fmu.sweep.tasks").sweep.tasks._MODELS))
+            built = c.run(lambda: len(__import__("heli_fmu.sweep.tasks").sweep.tasks._MODELS
+                                      or ()))
             assert list(built.values()) == [2]
     finally:
         for proc in reversed(procs):
