@@ -59,9 +59,7 @@ def write_plots(ds, spec: SweepSpec, directory: str | Path) -> list[Path]:
     x = None
     for axp, name in zip(axs.flat, CONTROL_LABELS):
         x, da, others = _line(ds, spec, name)
-        for inflow in ds["inflow"].values:
-            axp.plot(ds[x].values, np.degrees(da.sel(inflow=inflow).values), marker="o",
-                     ms=3, label=str(inflow))
+        _per_inflow(axp, ds, x, da, np.degrees)
         axp.set_ylabel(CONTROL_LABELS[name] + " (deg)")
         axp.grid(True, alpha=0.3)
     for axp in axs[1]:
@@ -74,9 +72,7 @@ def write_plots(ds, spec: SweepSpec, directory: str | Path) -> list[Path]:
     if "trim_P_mr" in ds:
         fig, axp = plt.subplots(figsize=(6, 4))
         x, da, others = _line(ds, spec, "trim_P_mr")
-        for inflow in ds["inflow"].values:
-            axp.plot(ds[x].values, da.sel(inflow=inflow).values / 1e3, marker="o", ms=3,
-                     label=str(inflow))
+        _per_inflow(axp, ds, x, da, lambda w: w / 1e3)
         axp.set_xlabel(_xlabel(ds, x))
         axp.set_ylabel("main-rotor power (kW)")
         axp.grid(True, alpha=0.3)
@@ -147,6 +143,13 @@ def _failure_map(plt, ds, spec: SweepSpec, path: Path) -> Path:
     axp.set_title(f"Where trim fails ({n_bad} of {st.size} points)")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def _per_inflow(axp, ds, x, da, scale) -> None:
+    """One line of scale(da) against the axis x per inflow model."""
+    for inflow in ds["inflow"].values:
+        axp.plot(ds[x].values, scale(da.sel(inflow=inflow).values), marker="o", ms=3,
+                 label=str(inflow))
 
 
 def _save(fig, path: Path) -> Path:

@@ -173,6 +173,26 @@ def test_table3_forward_differences_converge_at_first_order(table3_models):
 
 # --- flap modes (section 4.2) -----------------------------------------------------------
 
+def _mbc_derivatives(p, controls, x, zc, zd, frozen):
+    """Body derivatives (8), then d/dt of the multi-blade flap coordinates zc and their
+    rates zd, at azimuth 0 with the blades set from (zc, zd) into x (frozen: the body held,
+    as in dynamics.derivatives). The cos and sin of each blade's azimuth move at Omega,
+    which gives the rotating-frame terms."""
+    Om = p.Omega
+    x[C.IAZIMUTH] = 0.0
+    beta, rates = np.empty(4), np.empty(4)
+    from_mbc(zc, 0.0, beta)
+    from_mbc(np.array([zd[0], zd[1] + Om * zc[2], zd[2] - Om * zc[1], zd[3]]), 0.0, rates)
+    x[C.IBETA:C.IBETA + 4] = beta
+    x[C.IBETA_DOT:C.IBETA_DOT + 4] = rates
+    xdot, aux, wk = work_arrays()
+    derivatives(x, controls, p.record[0], frozen, xdot, aux, wk)
+    m = np.empty(4)
+    to_mbc(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, m)
+    return np.array([*xdot[:8], *zd, m[0], m[1] - 2 * Om * zd[2] + Om ** 2 * zc[1],
+                     m[2] + 2 * Om * zd[1] + Om ** 2 * zc[2], m[3]])
+
+
 def test_collective_flap_mode_frequency(get_model, get_trim):
     """Collective flap mode in hover with the body held: eigenvalues of the blade
     equations linearised in multi-blade coordinates (fixed frame, time-invariant in hover
@@ -184,21 +204,7 @@ def test_collective_flap_mode_frequency(get_model, get_trim):
     Om = p.Omega
 
     def f(z):
-        x = x0.copy()
-        x[C.IAZIMUTH] = 0.0
-        beta, rates = np.empty(4), np.empty(4)
-        from_mbc(z[:4], 0.0, beta)
-        zc, zd = z[:4], z[4:]
-        # d/dt of beta_k in multi-blade coordinates (cos and sin of az_k move at Omega)
-        from_mbc(np.array([zd[0], zd[1] + Om * zc[2], zd[2] - Om * zc[1], zd[3]]), 0.0, rates)
-        x[C.IBETA:C.IBETA + 4] = beta
-        x[C.IBETA_DOT:C.IBETA_DOT + 4] = rates
-        xdot, aux, wk = work_arrays()
-        derivatives(x, op.controls, p.record[0], True, xdot, aux, wk)
-        m = np.empty(4)
-        to_mbc(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, m)
-        return np.array([*zd, m[0], m[1] - 2 * Om * zd[2] + Om ** 2 * zc[1],
-                         m[2] + 2 * Om * zd[1] + Om ** 2 * zc[2], m[3]])
+        return _mbc_derivatives(p, op.controls, x0.copy(), z[:4], z[4:], frozen=True)[8:]
 
     z0 = np.zeros(8)
     f0 = f(z0)
@@ -228,20 +234,8 @@ def test_low_frequency_cyclic_flap_mode(get_model, get_trim):
 
     def f(z):
         x = x0.copy()
-        x[C.IAZIMUTH] = 0.0
         x[:8] = z[:8]
-        zc, zd = z[8:12], z[12:16]
-        beta, rates = np.empty(4), np.empty(4)
-        from_mbc(zc, 0.0, beta)
-        from_mbc(np.array([zd[0], zd[1] + Om * zc[2], zd[2] - Om * zc[1], zd[3]]), 0.0, rates)
-        x[C.IBETA:C.IBETA + 4] = beta
-        x[C.IBETA_DOT:C.IBETA_DOT + 4] = rates
-        xdot, aux, wk = work_arrays()
-        derivatives(x, op.controls, p.record[0], False, xdot, aux, wk)
-        m = np.empty(4)
-        to_mbc(xdot[C.IBETA_DOT:C.IBETA_DOT + 4], 0.0, m)
-        return np.array([*xdot[:8], *zd, m[0], m[1] - 2 * Om * zd[2] + Om ** 2 * zc[1],
-                         m[2] + 2 * Om * zd[1] + Om ** 2 * zc[2], m[3]])
+        return _mbc_derivatives(p, op.controls, x, z[8:12], z[12:16], frozen=False)
 
     z0 = np.zeros(16)
     z0[:8] = x0[:8]

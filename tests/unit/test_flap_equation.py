@@ -65,12 +65,9 @@ def test_symbolic_flap_equation_reduces_to_nu_beta():
     assert nu == pytest.approx(1.09, rel=1e-6)   # config's flap_frequency, tiny-beta limit
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_kernel_flap_equation_with_body_rates_and_accelerations(seed):
-    """Random flap angles, flap rates and body rates, no air: each blade's beta'' from the
-    kernel, with the kernel's own p', q', r' (non-zero: the blades push the body), zeroes
-    the symbolic flap equation to round-off."""
-    p = with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
+def _random_flapping(p, seed):
+    """A state with random body rates, flap angles, flap rates and azimuth (the rest
+    zero), and the kernel's derivatives there with the body free."""
     rng = np.random.default_rng(seed)
     x = np.zeros(C.N_STATES)
     x[C.IP:C.IP + 3] = rng.normal(scale=0.5, size=3)
@@ -79,6 +76,16 @@ def test_kernel_flap_equation_with_body_rates_and_accelerations(seed):
     x[C.IAZIMUTH] = rng.uniform(0, 2 * math.pi)
     xdot, aux, wk = work_arrays()
     derivatives(x, np.zeros(4), p.record[0], False, xdot, aux, wk)
+    return x, xdot
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_kernel_flap_equation_with_body_rates_and_accelerations(seed):
+    """Random flap angles, flap rates and body rates, no air: each blade's beta'' from the
+    kernel, with the kernel's own p', q', r' (non-zero: the blades push the body), zeroes
+    the symbolic flap equation to round-off."""
+    p = with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
+    x, xdot = _random_flapping(p, seed)
     omega_dot = xdot[C.IP:C.IP + 3]
     assert np.max(np.abs(omega_dot)) > 0.1       # the coupling is exercised
     f = _flap_residual()
@@ -159,14 +166,7 @@ def test_kernel_body_equations_carry_the_blade_loads(seed, tilt_deg):
     R = np.array([[math.cos(tau), 0, -math.sin(tau)], [0, 1, 0],
                   [math.sin(tau), 0, math.cos(tau)]])
     p = with_values(kernel_params(heli, C.UNIFORM), rho=0.0)
-    rng = np.random.default_rng(seed)
-    x = np.zeros(C.N_STATES)
-    x[C.IP:C.IP + 3] = rng.normal(scale=0.5, size=3)
-    x[C.IBETA:C.IBETA + 4] = rng.normal(scale=0.08, size=4)
-    x[C.IBETA_DOT:C.IBETA_DOT + 4] = rng.normal(scale=2.0, size=4)
-    x[C.IAZIMUTH] = rng.uniform(0, 2 * math.pi)
-    xdot, aux, wk = work_arrays()
-    derivatives(x, np.zeros(4), p.record[0], False, xdot, aux, wk)
+    x, xdot = _random_flapping(p, seed)
     loads = _blade_hub_loads()
     F = np.zeros(3)
     M = np.zeros(3)
