@@ -20,7 +20,7 @@ from .conventions import (EULER, IAZIMUTH, IBETA, ILAMBDA, IP, IQ, IR, ITHETA,
 from .dynamics import derivatives
 from .inflow_registry import REGISTRY
 from .jit import njit
-from .outputs import fill_outputs
+from .outputs import outputs_from
 from .rotor.main_rotor import N_WORK
 
 TWO_PI = 2.0 * math.pi
@@ -47,13 +47,15 @@ def scratch():
 
 
 @njit
-def _step(x, controls, p, h, integrator, first, frozen, s):
+def _step(x, controls, p, h, integrator, first, frozen, s, k1_ready):
     """One step of length h (s) on the states x[first:], in place, with the integrator
-    EULER or RK4 (conventions); s is a Scratch. On return s.k1 and s.aux1 hold f(x)
-    and the auxiliary values at the start of the step."""
+    EULER or RK4 (conventions); s is a Scratch. With k1_ready, s.k1 and s.aux1 already
+    hold f(x) and the auxiliary values at (x, controls) and are used as they are; on
+    return they hold them in any case."""
     k1, k2, k3, k4, xt, aux1, aux, wk = s
     n = x.shape[0]
-    derivatives(x, controls, p, frozen, k1, aux1, wk)
+    if not k1_ready:
+        derivatives(x, controls, p, frozen, k1, aux1, wk)
     if integrator == EULER:
         for i in range(first, n):
             x[i] += h * k1[i]
@@ -92,8 +94,9 @@ def check_state(x):
 
 
 @njit
-def advance_steps(x, controls, p, h, H, integrator, s):
-    """Integrate x over the interval H (s) at step h (s), in place (p: KernelParams).
+def advance_steps(x, controls, p, h, H, integrator, s, k1_ready):
+    """Integrate x over the interval H (s) at step h (s), in place (p: KernelParams);
+    k1_ready: s.k1 and s.aux1 hold f(x) at the start (see _step).
 
     Returns 0, or 1 + the index of the first state that left its bounds (the state is
     then left as it was at the start of the failing step)."""
@@ -106,7 +109,7 @@ def advance_steps(x, controls, p, h, H, integrator, s):
     for i in range(n_total):
         step = h if i < n_full else rest
         x_prev[:] = x
-        _step(x, controls, p, step, integrator, 0, False, s)
+        _step(x, controls, p, step, integrator, 0, False, s, k1_ready and i == 0)
         x[IAZIMUTH] = x[IAZIMUTH] % TWO_PI
         status = check_state(x)
         if status != 0:
@@ -119,7 +122,7 @@ def advance_steps(x, controls, p, h, H, integrator, s):
 def advance(x, controls, params_record, h, H, integrator):
     """advance_steps for the kernel parameter record array: integrate x over H (s) at
     step h (s) in place; 0, or 1 + the index of the first state out of its bounds."""
-    return advance_steps(x, controls, params_record[0], h, H, integrator, scratch())
+    return advance_steps(x, controls, params_record[0], h, H, integrator, scratch(), False)
 
 
 @njit
@@ -150,7 +153,7 @@ def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, 
                 cur[i, j] = x[IBETA + j]
             for j in range(n_rotor - 2 * N_BLADES):
                 cur[i, 2 * N_BLADES + j] = x[ILAMBDA + j]
-            _step(x, controls, p, h, RK4, IBETA, True, s)
+            _step(x, controls, p, h, RK4, IBETA, True, s, False)
             for j in range(N_STATES):
                 xdot_mean[j] += s.k1[j]
             for j in range(N_AUX):
@@ -174,7 +177,7 @@ def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, 
     return revs, err
 
 
-@njit
+@njit(nogil=True)
 def march(x, controls_rows, params_record, h, times, integrator, record, out_rows):
     """A run through the points times[0] < times[1] < ... (s) in one compiled call: from
     point i - 1 to point i with the controls controls_rows[i - 1] (advance_steps), and
@@ -186,12 +189,17 @@ def march(x, controls_rows, params_record, h, times, integrator, record, out_row
     """
     p = params_record[0]
     s = scratch()
+    k1_ready = False
     for i in range(times.shape[0]):
         if i > 0:
             status = advance_steps(x, controls_rows[i - 1], p, h, times[i] - times[i - 1],
-                                   integrator, s)
+                                   integrator, s, k1_ready)
             if status != 0:
                 return i, status
-        if record[i]:
-            fill_outputs(x, controls_rows[i], p, out_rows[i])
+        # the outputs at point i come from f(x) with controls_rows[i], which is also the
+        # first stage of the next interval's first step: evaluated once, used twice
+        k1_ready = record[i]
+        if k1_ready:
+            derivatives(x, controls_rows[i], p, False, s.k1, s.aux1, s.wk)
+            outputs_from(x, s.aux1, out_rows[i])
     return times.shape[0], 0

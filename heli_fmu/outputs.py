@@ -37,6 +37,12 @@ def fill_outputs(x, controls, p, out):
     aux = np.empty(C.N_AUX)
     wk = np.empty((C.N_BLADES, N_WORK))
     derivatives(x, controls, p, False, xdot, aux, wk)
+    outputs_from(x, aux, out)
+
+
+@njit
+def outputs_from(x, aux, out):
+    """fill_outputs given the auxiliary values aux of derivatives at (x, the controls)."""
     for i in range(O_BODY.shape[0]):
         out[O_BODY[i]] = x[i]
     out[O_LAM0] = aux[C.A_LAM0]

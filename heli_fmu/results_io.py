@@ -12,6 +12,8 @@ pyarrow, atomically through the same ``atomic.open_output`` as the CSV.
 from __future__ import annotations
 
 import contextlib
+import queue
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +21,10 @@ import numpy as np
 from .atomic import CSVWriter, is_stdout, open_output
 
 PARQUET_SUFFIXES = (".parquet", ".pq")
+#: blocks handed to a BackgroundWrites and not yet written, at most (the run waits there)
+QUEUE_BLOCKS = 2
+
+
 def is_parquet(path) -> bool:
     return not is_stdout(path) and Path(str(path)).suffix.lower() in PARQUET_SUFFIXES
 
@@ -63,16 +69,79 @@ class TableWriter:
             write_parquet(self._f, self.columns, np.concatenate(parts))
 
 
+class BackgroundWrites:
+    """A TableWriter fed through a queue to a thread of its own: ``write`` hands a block
+    over and returns, so the caller computes the next block while this one is formatted
+    and written (the compiled march and pyarrow's formatter both run without the GIL).
+    At most QUEUE_BLOCKS blocks wait. A block must not be changed after it is handed
+    over. An error of the writing thread is raised by the next ``write`` or by ``close``;
+    ``abandon`` drops what waits and stops the thread (the run failed)."""
+
+    def __init__(self, writer: TableWriter):
+        self._writer = writer
+        self._queue = queue.Queue(maxsize=QUEUE_BLOCKS)
+        self._error = None
+        self._dropping = False
+        self._thread = threading.Thread(target=self._run, name="heli_fmu table writer",
+                                        daemon=True)
+        self._thread.start()
+
+    @property
+    def rows(self) -> int:
+        return self._writer.rows
+
+    @property
+    def columns(self) -> tuple:
+        return self._writer.columns
+
+    def _run(self) -> None:
+        while (data := self._queue.get()) is not None:
+            if self._error is None and not self._dropping:
+                try:
+                    self._writer.write(data)
+                except BaseException as exc:       # handed to the caller's thread
+                    self._error = exc
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            raise self._error
+
+    def write(self, data) -> None:
+        self._raise()
+        self._queue.put(data)
+
+    def _stop(self) -> None:
+        if self._thread.is_alive():
+            self._queue.put(None)
+            self._thread.join()
+
+    def abandon(self) -> None:
+        self._dropping = True
+        self._stop()
+
+    def close(self) -> None:
+        self._stop()
+        self._raise()
+        self._writer.close()
+
+
 @contextlib.contextmanager
-def open_table(path, columns):
+def open_table(path, columns, background: bool = False):
     """A TableWriter into ``path`` (``-`` is standard output, CSV): Parquet when the name
-    ends in .parquet or .pq, CSV otherwise. Opened through atomic.open_output, so the
-    path is checked now, before the work, and the file appears only when the block ends
-    without an error."""
+    ends in .parquet or .pq, CSV otherwise; with ``background`` a BackgroundWrites over
+    it. Opened through atomic.open_output, so the path is checked now, before the work,
+    and the file appears only when the block ends without an error."""
     parquet = is_parquet(path)
     with open_output(path, binary=parquet) as f:
         writer = TableWriter(f, columns, parquet)
-        yield writer
+        if background:
+            writer = BackgroundWrites(writer)
+        try:
+            yield writer
+        except BaseException:
+            if background:
+                writer.abandon()
+            raise
         writer.close()
 
 

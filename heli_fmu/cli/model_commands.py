@@ -121,7 +121,8 @@ def cmd_linearize(args) -> int:
 def cmd_simulate(args) -> int:
     """Checks everything it can before the trim (arguments, run size, the output path),
     then writes the rows block by block as the compiled recording makes them (CSV, or
-    Parquet by the file's suffix)."""
+    Parquet by the file's suffix), each block formatted and written in a thread of its
+    own while the next is run."""
     import numpy as np
 
     from ..results_io import open_table
@@ -139,7 +140,7 @@ def cmd_simulate(args) -> int:
                        if interval is None else "--output-interval")
     except ValueError as exc:
         raise CLIError(str(exc)) from None
-    with open_table(args.output, COLUMNS) as writer:
+    with open_table(args.output, COLUMNS, background=True) as writer:
         op = model.trim(cond)
         try:
             for times, outputs, controls in iter_chunks(

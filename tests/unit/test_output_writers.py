@@ -174,3 +174,42 @@ def test_parquet_into_a_fifo_is_written_in_place(tmp_path):
     assert np.column_stack([c.to_numpy() for c in back.columns]).view(np.uint64).tolist() \
         == data.view(np.uint64).tolist()
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+@pytest.mark.parametrize("name", ["bg.csv", "bg.parquet"])
+def test_background_writes_give_the_same_file(tmp_path, name):
+    data = _numbers(3000, 4, seed=5)
+    results_io.write_table(tmp_path / ("ref" + name[2:]), ("a", "b", "c", "d"), data)
+    with results_io.open_table(tmp_path / name, ("a", "b", "c", "d"), background=True) as w:
+        for start in range(0, 3000, 700):          # more blocks than the queue holds
+            w.write(data[start:start + 700])
+    assert w.rows == 3000
+    ref = (tmp_path / ("ref" + name[2:])).read_bytes()
+    if name.endswith(".csv"):
+        assert (tmp_path / name).read_bytes() == ref
+    else:
+        assert results_io.read_parquet(tmp_path / name)[1].view(np.uint64).tolist() == \
+            data.view(np.uint64).tolist()
+    assert not [t for t in threading.enumerate() if t.name == "heli_fmu table writer"]
+
+
+def test_background_write_error_reaches_the_caller_and_leaves_no_file(tmp_path):
+    out = tmp_path / "bad.csv"
+    with pytest.raises(ValueError, match="rows of 2 numbers"):
+        with results_io.open_table(out, ("a", "b"), background=True) as w:
+            w.write(np.zeros((5, 2)))
+            w.write(np.zeros((5, 3)))                 # refused in the writing thread
+            for _ in range(20):                       # raised by a later write or close
+                w.write(np.zeros((5, 2)))
+    assert list(tmp_path.iterdir()) == []
+    assert not [t for t in threading.enumerate() if t.name == "heli_fmu table writer"]
+
+
+def test_failed_run_abandons_background_writes(tmp_path):
+    out = tmp_path / "r.csv"
+    with pytest.raises(RuntimeError):
+        with results_io.open_table(out, ("a",), background=True) as w:
+            w.write(np.zeros((10, 1)))
+            raise RuntimeError("the run failed")
+    assert list(tmp_path.iterdir()) == []
+    assert not [t for t in threading.enumerate() if t.name == "heli_fmu table writer"]
