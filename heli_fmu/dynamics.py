@@ -21,15 +21,11 @@ State and auxiliary layouts are in conventions.py. One derivative evaluation, in
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .airframe import airframe_loads
-from .conventions import (A_CL, A_CM, A_CT, A_LAM0, A_LAM1C, A_LAM1S, A_MU, A_MUZ, A_PMR,
-                          A_PTOTAL, A_PTR, A_QMR, A_TTR, IAZIMUTH, IBETA, IBETA_DOT, ILAMBDA,
-                          IP, IPHI, IPSI, IQ, IR, ITHETA, IU, IV, IW, IXE, IYE, IZE, N_AUX,
-                          N_BLADES, N_STATES)
+from .conventions import (A_CT, IAZIMUTH, IBETA, IBETA_DOT, ILAMBDA, IP, IPHI, IPSI, IQ, IR,
+                          ITHETA, IU, IV, IW, N_AUX, N_BLADES, N_STATES)
 from .inflow.dispatch import inflow_in_use, inflow_rates
 from .inflow.momentum import wind_axes
 from .jit import njit
@@ -119,6 +115,13 @@ def coupled_accelerations(omega_b, p, F, M, frozen, wk):
 
 
 @njit(inline="always")
+def put(dest, start, values):
+    """dest[start:start + len(values)] = values (a tuple of floats), without an array."""
+    for i in range(len(values)):
+        dest[start + i] = values[i]
+
+
+@njit(inline="always")
 def body_equations(x, p, F, omega_dot, xdot):
     """Body entries of xdot: eq. (6) for u, v, w from the force F (N, body axes), the
     solved angular acceleration, eq. (8) and the heading, the earth-axes velocity."""
@@ -126,18 +129,8 @@ def body_equations(x, p, F, omega_dot, xdot):
                                      x[IPHI], F[0], F[1], F[2], p.mass, p.g)
     dtheta, dphi, dpsi = attitude_rates(x[IP], x[IQ], x[IR], x[ITHETA], x[IPHI])
     xe, ye, ze = earth_velocity(x[IU], x[IV], x[IW], x[ITHETA], x[IPHI], x[IPSI])
-    xdot[IU] = du
-    xdot[IV] = dv
-    xdot[IW] = dw
-    xdot[IP] = omega_dot[0]
-    xdot[IQ] = omega_dot[1]
-    xdot[IR] = omega_dot[2]
-    xdot[ITHETA] = dtheta
-    xdot[IPHI] = dphi
-    xdot[IPSI] = dpsi
-    xdot[IXE] = xe
-    xdot[IYE] = ye
-    xdot[IZE] = ze
+    put(xdot, IU, (du, dv, dw, omega_dot[0], omega_dot[1], omega_dot[2], dtheta, dphi, dpsi,
+                   xe, ye, ze))              # u v w p q r theta phi psi x_e y_e z_e
 
 
 @njit
@@ -178,19 +171,10 @@ def derivatives(x, controls, p, frozen, xdot, aux, wk):
     xdot[ILAMBDA], xdot[ILAMBDA + 1], xdot[ILAMBDA + 2] = inflow_rates(
         p, lam0, lam1c, lam1s, C_T, C_L, C_M, mu, mu_z, cw, sw)
     xdot[IAZIMUTH] = p.Omega
-    aux[A_CT] = C_T
-    aux[A_CL] = C_L
-    aux[A_CM] = C_M
-    aux[A_LAM0] = lam0
-    aux[A_LAM1C] = lam1c
-    aux[A_LAM1S] = lam1s
-    aux[A_MU] = mu
-    aux[A_MUZ] = mu_z
-    aux[A_TTR] = T_tr
-    aux[A_QMR] = p.rotation * M_aero[2]
-    aux[A_PMR] = aux[A_QMR] * p.Omega
-    aux[A_PTR] = P_tr
-    aux[A_PTOTAL] = aux[A_PMR] + aux[A_PTR]
+    Q_mr = p.rotation * M_aero[2]
+    P_mr = Q_mr * p.Omega
+    put(aux, A_CT, (C_T, C_L, C_M, lam0, lam1c, lam1s, mu, mu_z, T_tr, Q_mr, P_mr, P_tr,
+                    P_mr + P_tr))            # conventions.AUX_NAMES, in order
 
 
 def work_arrays():
