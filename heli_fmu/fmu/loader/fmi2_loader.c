@@ -946,46 +946,41 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefi
     return s;
 }
 
+/* A call that moves the instance from one phase to the next: refused with a log line
+ * unless the instance is in `from` (why: what the message adds), forwarded otherwise;
+ * the phase moves on when pythonfmu's answer is OK or Warning. */
+static fmi2Status phase_call(Instance *in, const char *fn, enum phase from, enum phase to,
+                             const char *why, fmi2Status (*call)(fmi2Component))
+{
+    if (in->phase != from) {
+        logf_(in, fmi2Error, "%s: the instance is %s%s", fn, PHASE_NAME[in->phase], why);
+        return fmi2Error;
+    }
+    fmi2Status s = track(in, call(in->c));
+    if (s <= fmi2Warning)
+        in->phase = to;
+    return s;
+}
+
 EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     INSTANCE("fmi2EnterInitializationMode");
-    if (in->phase != INSTANTIATED) {
-        logf_(in, fmi2Error, "fmi2EnterInitializationMode: the instance is %s",
-              PHASE_NAME[in->phase]);
-        return fmi2Error;
-    }
-    fmi2Status s = track(in, inner.EnterInitializationMode(in->c));
-    if (s <= fmi2Warning)
-        in->phase = INITIALIZATION;
-    return s;
+    return phase_call(in, "fmi2EnterInitializationMode", INSTANTIATED, INITIALIZATION, "",
+                      inner.EnterInitializationMode);
 }
 
 EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     INSTANCE("fmi2ExitInitializationMode");
-    if (in->phase != INITIALIZATION) {
-        logf_(in, fmi2Error, "fmi2ExitInitializationMode: the instance is %s, not in "
-              "initialisation mode", PHASE_NAME[in->phase]);
-        return fmi2Error;
-    }
-    fmi2Status s = track(in, inner.ExitInitializationMode(in->c));
-    if (s <= fmi2Warning)
-        in->phase = STEPPING;
-    return s;
+    return phase_call(in, "fmi2ExitInitializationMode", INITIALIZATION, STEPPING,
+                      ", not in initialisation mode", inner.ExitInitializationMode);
 }
 
 EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 {
     INSTANCE("fmi2Terminate");
-    if (in->phase != STEPPING) {
-        logf_(in, fmi2Error, "fmi2Terminate: the instance is %s (terminate follows "
-              "initialisation)", PHASE_NAME[in->phase]);
-        return fmi2Error;
-    }
-    fmi2Status s = track(in, inner.Terminate(in->c));
-    if (s <= fmi2Warning)
-        in->phase = TERMINATED;
-    return s;
+    return phase_call(in, "fmi2Terminate", STEPPING, TERMINATED,
+                      " (terminate follows initialisation)", inner.Terminate);
 }
 
 /* Reset is a new slave in the same instance: pythonfmu's own fmi2Reset re-creates the
