@@ -1,18 +1,16 @@
-"""SSP fixtures: one session build of ControlInputs.fmu and the archives.
-
-The helicopter FMU comes from ``python build_fmu.py`` (dist/osp/Helicopter.fmu); it is
-built here in a subprocess if missing or stale: both FMUs' resources/heli_fmu_bundle.json
-"hash" must equal heli_fmu.fmu.build.content_hash of a fresh stage of this checkout. The SSP package is then built into a temporary
-directory, in a fresh process (``heli-fmu ssp-build``), so these tests never
-depend on stale archives in dist/. Every engine run is a fresh process too: pythonfmu
-FMUs share the host's module cache, and their library can abort at interpreter exit.
+"""SSP fixtures: the session's one build (tests/conftest.py ``fmus``: ``build_fmu.py
+--output-dir`` into a temporary directory, in a fresh process) holds both helicopter
+FMUs, ControlInputs.fmu and every archive, built from the committed ssp/ sources, so
+these tests never depend on stale archives in dist/ and nothing is built twice. Both
+FMUs' resources/heli_fmu_bundle.json "hash" must equal heli_fmu.fmu.build.content_hash of
+a fresh stage of this checkout. Every engine run is a fresh process: pythonfmu FMUs share
+the host's module cache, and their library can abort at interpreter exit.
 """
 
 from __future__ import annotations
 
 import os
 import json
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -60,27 +58,21 @@ def stale_fmus(dist: Path, expected: str) -> list[str]:
 
 
 @pytest.fixture(scope="session")
-def helicopter_fmus() -> Path:
-    """dist/ with Helicopter.fmu and osp/Helicopter.fmu of this checkout (built if missing
-    or if their bundle hash is not this checkout's)."""
-    dist = REPO / "dist"
+def helicopter_fmus(fmus) -> Path:
+    """The session build's folder with Helicopter.fmu and osp/Helicopter.fmu, checked to
+    carry this checkout's bundle hash."""
+    dist = fmus["dir"]
     expected = fresh_bundle_hash()
-    if stale_fmus(dist, expected):
-        p = run([sys.executable, "build_fmu.py"], timeout=1200)
-        assert p.returncode == 0, f"python build_fmu.py failed:\n{p.stdout}\n{p.stderr}"
     stale = stale_fmus(dist, expected)
     assert not stale, f"{stale} in {dist} do not carry bundle {expected} after the build"
     return dist
 
 
 @pytest.fixture(scope="session")
-def ssp_dist(helicopter_fmus, tmp_path_factory) -> Path:
+def ssp_dist(helicopter_fmus) -> Path:
     """A directory with Helicopter.fmu, osp/Helicopter.fmu, ControlInputs.fmu and every
-    <case>.ssp, built from the committed ssp/ sources."""
-    out = tmp_path_factory.mktemp("ssp_dist")
-    (out / "osp").mkdir()
-    shutil.copyfile(helicopter_fmus / "Helicopter.fmu", out / "Helicopter.fmu")
-    shutil.copyfile(helicopter_fmus / "osp" / "Helicopter.fmu", out / "osp" / "Helicopter.fmu")
-    p = heli_fmu_cli("ssp-build", "--dist", out, "--ssp-dir", REPO / "ssp", timeout=900)
-    assert p.returncode == 0, f"SSP build failed:\n{p.stdout}\n{p.stderr}"
-    return out
+    <case>.ssp (the session build's; read only: tests write their edits elsewhere)."""
+    archives = sorted(helicopter_fmus.glob("*.ssp"))
+    assert archives and (helicopter_fmus / "ControlInputs.fmu").is_file(), \
+        f"the session build wrote no SSP archives into {helicopter_fmus}"
+    return helicopter_fmus
