@@ -184,7 +184,8 @@ def cmd_bench(args) -> int:
         r = {"hq": bench.hq_assessment(quick)}
         text = bench.format_hq(r["hq"])
     else:
-        r = bench.run(args.fmu, quick, sweep=not args.no_sweep, hq=not args.no_hq)
+        r = bench.run(args.fmu, quick, sweep=not args.no_sweep, output=not args.no_output_path,
+                      hq=not args.no_hq)
         text = bench.format_table(r)
     Path(args.output).write_text(json.dumps(r, indent=2))
     print(text)
@@ -255,4 +256,6 @@ def add_commands(sub) -> None:
     p.add_argument("--no-sweep", action="store_true", help="leave out the sweep benchmark")
     p.add_argument("--no-hq", action="store_true",
                    help="leave out the handling-qualities assessment")
+    p.add_argument("--no-output-path", action="store_true",
+                   help="leave out the output-path benchmark")
     p.set_defaults(func=cmd_bench)

@@ -10,7 +10,9 @@ from heli_fmu.simulate import COLUMNS
 
 
 def test_bench_quick_native(tmp_path):
-    r = bench.run(fmu=None, quick=True, output=False, hq=False)
+    out = tmp_path / "b.json"
+    assert main(["bench", "--quick", "--no-hq", "--no-output-path", "--output", str(out)]) == 0
+    r = json.loads(out.read_text())
     acc = r["accuracy"]
     assert set(acc) == {"euler", "rk4"}
     # RK4 must be accurate at a coarser step than explicit Euler: RK4 has an accurate
@@ -35,11 +37,9 @@ def test_bench_quick_native(tmp_path):
         assert v["wall_s"] > 0 and v["real_time_factor"] > 0 and v["trim_and_response_s"] > 0
     t = r["trim_and_linearize"]
     assert t["trim_s"] > 0 and t["linearize_s"] > 0
+    assert "output_path" not in r and "hq" not in r
     text = bench.format_table(r)
     assert "accuracy rk4" in text and "one trim" in text
-    out = tmp_path / "b.json"
-    assert main(["bench", "--quick", "--no-hq", "--output", str(out)]) == 0
-    assert json.loads(out.read_text())["accuracy"]["rk4"]["coarsest_accurate_step_deg"] == rk4
 
 
 def test_bench_output_path_quick(tmp_path):
