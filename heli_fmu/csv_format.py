@@ -1,9 +1,10 @@
 """CSV text of a whole 2-D float64 array, the same as Python's ``repr`` row by row:
 a number as ``repr`` spells it (the shortest text that reads back to the same double:
 ``0.1``, ``1.0``, ``1e-05``), commas, CRLF line ends. ``format_csv_rows`` gives that text
-several times faster: pyarrow's C formatter finds the shortest digits, and a few anchored
-regular expressions (also run in C) move them into ``repr``'s layout where the two differ
-(``1`` -> ``1.0``, ``0.00005`` -> ``5e-05``, ``3e-7`` -> ``3e-07``); the few numbers whose
+several times faster: pyarrow's C formatter finds the shortest digits (columns side by
+side in FORMAT_THREADS threads), and a few anchored regular expressions (also run in C)
+move them into ``repr``'s layout where the two differ (``1`` -> ``1.0``, ``0.00005`` ->
+``5e-05``, ``3e-7`` -> ``3e-07``); the few numbers whose
 layout no expression fixes (non-finite, 1e10 <= |x| < 1e16) are spelled by ``repr``
 itself. A probe set checks the pyarrow at hand once, and a pure Python path takes over if
 pyarrow is missing or spells a probe differently. Imports nothing of heli_fmu, so that
@@ -13,11 +14,17 @@ pyarrow is missing or spells a probe differently. Imports nothing of heli_fmu, s
 from __future__ import annotations
 
 import functools
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 #: rows formatted per pass (bounds the text held in memory: about 15 MB for 29 columns)
 CHUNK_ROWS = 20_000
+#: threads that format columns side by side (pyarrow's kernels run without the GIL), at
+#: most the processors this process may use, and only for arrays of this many rows or more
+FORMAT_THREADS = 2
+THREADED_ROWS = 2_000
 
 #: pyarrow spelling -> repr spelling (RE2 rewrites, anchored to the whole number) for each
 #: range of numbers that the two lay out differently, by the range's lower bound
@@ -95,7 +102,13 @@ def _arrow_bytes(data: np.ndarray):
     import pyarrow.compute as pc
     if data.shape[0] == 0:
         return pa.py_buffer(b"")
-    cols = [_arrow_column(np.ascontiguousarray(data[:, j])) for j in range(data.shape[1])]
+    columns = [np.ascontiguousarray(data[:, j]) for j in range(data.shape[1])]
+    threads = min(FORMAT_THREADS, len(os.sched_getaffinity(0)), len(columns))
+    if threads > 1 and data.shape[0] >= THREADED_ROWS:
+        with ThreadPoolExecutor(threads, thread_name_prefix="heli_fmu csv") as pool:
+            cols = list(pool.map(_arrow_column, columns))
+    else:
+        cols = [_arrow_column(c) for c in columns]
     rows = pc.binary_join_element_wise(*cols, ",")
     lines = pc.binary_join_element_wise(rows, pa.scalar("", pa.string()), "\r\n")
     offsets = np.frombuffer(lines.buffers()[1], dtype=np.int32)[lines.offset:]

@@ -44,8 +44,11 @@ def _row_by_row(columns, data) -> str:
     return f.getvalue()
 
 
-def test_fast_csv_text_is_the_row_by_row_text():
-    data = _numbers(4000, 29)
+@pytest.mark.parametrize("threads", [1, 2])
+def test_fast_csv_text_is_the_row_by_row_text(monkeypatch, threads):
+    monkeypatch.setattr(csv_format, "FORMAT_THREADS", threads)
+    data = _numbers(4000, 29)                  # over THREADED_ROWS: threads when given
+    assert data.shape[0] >= csv_format.THREADED_ROWS
     columns = [f"c{j}" for j in range(29)]
     f = io.StringIO(newline="")
     CSVWriter(f, columns).write_all(data)
