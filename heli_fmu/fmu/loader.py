@@ -36,6 +36,8 @@ from pathlib import Path
 from ..atomic import rewrite_zip
 
 SOURCE = Path(__file__).resolve().parent / "loader" / "fmi2_loader.c"
+#: the FMI 2.0.1 standard headers the loader is compiled against (Modelica Association)
+HEADERS = SOURCE.parent / "fmi2"
 INNER = "pythonfmu-export.so"
 INFO = "heli_fmu_python.txt"
 PLATFORM = "linux64"
@@ -66,7 +68,8 @@ def compiled() -> bytes:
     with tempfile.TemporaryDirectory(prefix="heli_fmu_loader_") as tmp:
         out = Path(tmp) / "loader.so"
         cmd = [cc, "-shared", "-fPIC", "-O2", "-std=gnu99", "-fvisibility=hidden", "-Wall",
-               "-Wno-format-truncation", "-o", str(out), str(SOURCE), "-ldl", "-lpthread", "-lm"]
+               "-Wno-format-truncation", "-I", str(HEADERS), "-o", str(out), str(SOURCE),
+               "-ldl", "-lpthread", "-lm"]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             raise LoaderUnavailable(f"compiling {SOURCE.name} failed: "

@@ -28,8 +28,9 @@
  *     other than the end of the previous step return fmi2Error with a log line.
  * Anything that fails in instantiate returns NULL with one log line saying what is wrong.
  *
- * Plain C99 + POSIX; no Python headers: the few C-API functions used are looked up with
- * dlsym. Build: cc -shared -fPIC -O2 fmi2_loader.c -o <id>.so -ldl -lpthread
+ * Plain C99 + POSIX and the FMI 2.0 standard's headers (fmi2/); no Python headers: the
+ * few C-API functions used are looked up with dlsym.
+ * Build: cc -shared -fPIC -O2 -Ifmi2 fmi2_loader.c -o <id>.so -ldl -lpthread -lm
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -53,99 +54,47 @@
 
 extern char **environ;
 
-/* ---------------------------------------------------------------- FMI 2.0 types */
-typedef void *fmi2Component;
-typedef void *fmi2ComponentEnvironment;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef char fmi2Char;
-typedef const fmi2Char *fmi2String;
-typedef char fmi2Byte;
-typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
-typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
-typedef enum { fmi2DoStepStatus, fmi2PendingStatus, fmi2LastSuccessfulTime,
-               fmi2Terminated } fmi2StatusKind;
-typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status,
-                                   fmi2String, fmi2String, ...);
-typedef void *(*fmi2CallbackAllocateMemory)(size_t, size_t);
-typedef void (*fmi2CallbackFreeMemory)(void *);
-typedef void (*fmi2StepFinished)(fmi2ComponentEnvironment, fmi2Status);
-typedef struct {
-    fmi2CallbackLogger logger;
-    fmi2CallbackAllocateMemory allocateMemory;
-    fmi2CallbackFreeMemory freeMemory;
-    fmi2StepFinished stepFinished;
-    fmi2ComponentEnvironment componentEnvironment;
-} fmi2CallbackFunctions;
+/* ------------------------------------------- FMI 2.0 types: the standard's headers */
+/* fmi2/ holds the FMI 2.0.1 headers of the Modelica Association (2-clause BSD): the
+ * types, the function types and the declarations of every fmi2 function, so each
+ * function defined here is checked against the standard's prototype. */
+#include "fmi2Functions.h"
 
 #define EXPORT __attribute__((visibility("default")))
 #define INNER_LIBRARY "pythonfmu-export.so"
 #define PYTHON_INFO "heli_fmu_python.txt"
 
 /* ------------------------------------------------------- pythonfmu's functions */
-typedef fmi2Component (*instantiate_t)(fmi2String, fmi2Type, fmi2String, fmi2String,
-                                       const fmi2CallbackFunctions *, fmi2Boolean,
-                                       fmi2Boolean);
-typedef void (*free_t)(fmi2Component);
-typedef fmi2Status (*debug_t)(fmi2Component, fmi2Boolean, size_t, const fmi2String[]);
-typedef fmi2Status (*setup_t)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean,
-                              fmi2Real);
-typedef fmi2Status (*plain_t)(fmi2Component);
-typedef fmi2Status (*getr_t)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]);
-typedef fmi2Status (*geti_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             fmi2Integer[]);
-typedef fmi2Status (*getb_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             fmi2Boolean[]);
-typedef fmi2Status (*gets_t)(fmi2Component, const fmi2ValueReference[], size_t, fmi2String[]);
-typedef fmi2Status (*setr_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             const fmi2Real[]);
-typedef fmi2Status (*seti_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             const fmi2Integer[]);
-typedef fmi2Status (*setb_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             const fmi2Boolean[]);
-typedef fmi2Status (*sets_t)(fmi2Component, const fmi2ValueReference[], size_t,
-                             const fmi2String[]);
-typedef fmi2Status (*getstate_t)(fmi2Component, fmi2FMUstate *);
-typedef fmi2Status (*setstate_t)(fmi2Component, fmi2FMUstate);
-typedef fmi2Status (*statesize_t)(fmi2Component, fmi2FMUstate, size_t *);
-typedef fmi2Status (*serialize_t)(fmi2Component, fmi2FMUstate, fmi2Byte[], size_t);
-typedef fmi2Status (*deserialize_t)(fmi2Component, const fmi2Byte[], size_t, fmi2FMUstate *);
-typedef fmi2Status (*step_t)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
-typedef fmi2Status (*status_t)(fmi2Component, fmi2StatusKind, fmi2Status *);
-typedef fmi2Status (*rstatus_t)(fmi2Component, fmi2StatusKind, fmi2Real *);
-typedef fmi2Status (*istatus_t)(fmi2Component, fmi2StatusKind, fmi2Integer *);
-typedef fmi2Status (*bstatus_t)(fmi2Component, fmi2StatusKind, fmi2Boolean *);
-typedef fmi2Status (*sstatus_t)(fmi2Component, fmi2StatusKind, fmi2String *);
-
 static struct {
-    instantiate_t Instantiate;
-    free_t FreeInstance;
-    debug_t SetDebugLogging;
-    setup_t SetupExperiment;
-    plain_t EnterInitializationMode, ExitInitializationMode, Terminate, Reset, CancelStep;
-    getr_t GetReal;
-    geti_t GetInteger;
-    getb_t GetBoolean;
-    gets_t GetString;
-    setr_t SetReal;
-    seti_t SetInteger;
-    setb_t SetBoolean;
-    sets_t SetString;
-    getstate_t GetFMUstate;
-    setstate_t SetFMUstate;
-    getstate_t FreeFMUstate;
-    statesize_t SerializedFMUstateSize;
-    serialize_t SerializeFMUstate;
-    deserialize_t DeSerializeFMUstate;
-    step_t DoStep;
-    status_t GetStatus;
-    rstatus_t GetRealStatus;
-    istatus_t GetIntegerStatus;
-    bstatus_t GetBooleanStatus;
-    sstatus_t GetStringStatus;
+    fmi2InstantiateTYPE *Instantiate;
+    fmi2FreeInstanceTYPE *FreeInstance;
+    fmi2SetDebugLoggingTYPE *SetDebugLogging;
+    fmi2SetupExperimentTYPE *SetupExperiment;
+    fmi2EnterInitializationModeTYPE *EnterInitializationMode;
+    fmi2ExitInitializationModeTYPE *ExitInitializationMode;
+    fmi2TerminateTYPE *Terminate;
+    fmi2ResetTYPE *Reset;
+    fmi2CancelStepTYPE *CancelStep;
+    fmi2GetRealTYPE *GetReal;
+    fmi2GetIntegerTYPE *GetInteger;
+    fmi2GetBooleanTYPE *GetBoolean;
+    fmi2GetStringTYPE *GetString;
+    fmi2SetRealTYPE *SetReal;
+    fmi2SetIntegerTYPE *SetInteger;
+    fmi2SetBooleanTYPE *SetBoolean;
+    fmi2SetStringTYPE *SetString;
+    fmi2GetFMUstateTYPE *GetFMUstate;
+    fmi2SetFMUstateTYPE *SetFMUstate;
+    fmi2FreeFMUstateTYPE *FreeFMUstate;
+    fmi2SerializedFMUstateSizeTYPE *SerializedFMUstateSize;
+    fmi2SerializeFMUstateTYPE *SerializeFMUstate;
+    fmi2DeSerializeFMUstateTYPE *DeSerializeFMUstate;
+    fmi2DoStepTYPE *DoStep;
+    fmi2GetStatusTYPE *GetStatus;
+    fmi2GetRealStatusTYPE *GetRealStatus;
+    fmi2GetIntegerStatusTYPE *GetIntegerStatus;
+    fmi2GetBooleanStatusTYPE *GetBooleanStatus;
+    fmi2GetStringStatusTYPE *GetStringStatus;
 } inner;
 
 /* ------------------------------------------------------------------ instances */

@@ -18,29 +18,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef unsigned int fmi2ValueReference;
-typedef int fmi2Status;
-typedef void (*logger_t)(void *, const char *, fmi2Status, const char *, const char *, ...);
-typedef struct {
-    logger_t logger;
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} callbacks_t;
-typedef fmi2Component (*instantiate_t)(const char *, int, const char *, const char *,
-                                       const callbacks_t *, int, int);
-typedef fmi2Status (*setup_t)(fmi2Component, int, double, double, int, double);
-typedef fmi2Status (*plain_t)(fmi2Component);
-typedef fmi2Status (*step_t)(fmi2Component, double, double, int);
-typedef fmi2Status (*getr_t)(fmi2Component, const fmi2ValueReference *, size_t, double *);
-typedef fmi2Status (*setr_t)(fmi2Component, const fmi2ValueReference *, size_t,
-                             const double *);
-typedef void (*free_t)(fmi2Component);
+#include "fmi2FunctionTypes.h"     /* the FMI 2.0.1 standard's (heli_fmu/fmu/loader/fmi2) */
 
-static void logger(void *env, const char *name, fmi2Status status, const char *category,
-                   const char *message, ...)
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...)
 {
     char text[4096];
     va_list ap;
@@ -104,27 +85,28 @@ int main(int argc, char **argv)
         fprintf(stderr, "dlopen %s: %s\n", lib, dlerror());
         return 2;
     }
-    instantiate_t instantiate = (instantiate_t)dlsym(h_lib, "fmi2Instantiate");
-    setup_t setup = (setup_t)dlsym(h_lib, "fmi2SetupExperiment");
-    plain_t enter = (plain_t)dlsym(h_lib, "fmi2EnterInitializationMode");
-    plain_t exit_init = (plain_t)dlsym(h_lib, "fmi2ExitInitializationMode");
-    plain_t terminate = (plain_t)dlsym(h_lib, "fmi2Terminate");
-    step_t do_step = (step_t)dlsym(h_lib, "fmi2DoStep");
-    getr_t get_real = (getr_t)dlsym(h_lib, "fmi2GetReal");
-    setr_t set_real = (setr_t)dlsym(h_lib, "fmi2SetReal");
-    free_t free_instance = (free_t)dlsym(h_lib, "fmi2FreeInstance");
+    fmi2InstantiateTYPE *instantiate = (fmi2InstantiateTYPE *)dlsym(h_lib, "fmi2Instantiate");
+    fmi2SetupExperimentTYPE *setup = (fmi2SetupExperimentTYPE *)dlsym(h_lib, "fmi2SetupExperiment");
+    fmi2EnterInitializationModeTYPE *enter = (fmi2EnterInitializationModeTYPE *)dlsym(h_lib, "fmi2EnterInitializationMode");
+    fmi2ExitInitializationModeTYPE *exit_init =
+        (fmi2ExitInitializationModeTYPE *)dlsym(h_lib, "fmi2ExitInitializationMode");
+    fmi2TerminateTYPE *terminate = (fmi2TerminateTYPE *)dlsym(h_lib, "fmi2Terminate");
+    fmi2DoStepTYPE *do_step = (fmi2DoStepTYPE *)dlsym(h_lib, "fmi2DoStep");
+    fmi2GetRealTYPE *get_real = (fmi2GetRealTYPE *)dlsym(h_lib, "fmi2GetReal");
+    fmi2SetRealTYPE *set_real = (fmi2SetRealTYPE *)dlsym(h_lib, "fmi2SetReal");
+    fmi2FreeInstanceTYPE *free_instance = (fmi2FreeInstanceTYPE *)dlsym(h_lib, "fmi2FreeInstance");
     if (!instantiate || !setup || !enter || !exit_init || !terminate || !do_step ||
         !get_real || !set_real || !free_instance) {
         fprintf(stderr, "%s lacks an fmi2 function\n", lib);
         return 2;
     }
-    callbacks_t cb = {logger, calloc, free, NULL, NULL};
+    fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     fmi2Component c[MAX_INSTANCES] = {0};
     int ok[MAX_INSTANCES] = {0};
     for (int k = 0; k < instances; k++) {
         char name[32];
         snprintf(name, sizeof name, "inst%d", k);
-        c[k] = instantiate(name, 1, guid, uri, &cb, 0, 1);
+        c[k] = instantiate(name, fmi2CoSimulation, guid, uri, &cb, fmi2False, fmi2True);
         if (c[k] == NULL) {
             printf("INSTANTIATE_NULL %d\n", k);
             continue;
