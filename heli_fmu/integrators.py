@@ -126,6 +126,26 @@ def advance(x, controls, params_record, h, H, integrator):
 
 
 @njit
+def record_point(x, controls, params_record, k1, aux1, out):
+    """The outputs at (x, controls) into out (outputs.outputs_from), leaving f(x) in k1
+    and the auxiliary values in aux1: the first stage of a step from x with these
+    controls, which advance_from can take as it is."""
+    derivatives(x, controls, params_record[0], False, k1, aux1, np.empty((N_BLADES, N_WORK)))
+    outputs_from(x, aux1, out)
+
+
+@njit
+def advance_from(x, controls, params_record, h, H, integrator, k1, aux1, k1_ready):
+    """advance, where with k1_ready k1 and aux1 hold f(x) and the auxiliary values at
+    (x, controls) (record_point), so the first step does not evaluate them again."""
+    s = scratch()
+    if k1_ready:
+        s.k1[:] = k1
+        s.aux1[:] = aux1
+    return advance_steps(x, controls, params_record[0], h, H, integrator, s, k1_ready)
+
+
+@njit
 def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, xdot_mean,
                       aux_mean):
     """Inner loop: the body held at x, integrate flap (and dynamic inflow) with RK4 at
@@ -181,7 +201,7 @@ def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, 
 def march(x, controls_rows, params_record, h, times, integrator, record, out_rows):
     """A run through the points times[0] < times[1] < ... (s) in one compiled call: from
     point i - 1 to point i with the controls controls_rows[i - 1] (advance_steps), and
-    where record[i] is set, the outputs (outputs.fill_outputs) at point i with the
+    where record[i] is set, the outputs (outputs.outputs_from) at point i with the
     controls controls_rows[i] into out_rows[i]. x is advanced in place.
 
     Returns (points reached, status): status 0, or as advance_steps for the interval that

@@ -1,20 +1,13 @@
-"""The output vector of a simulation (conventions.OUTPUT_NAMES) from the state."""
+"""The output vector of a simulation (conventions.OUTPUT_NAMES) from the state and the
+auxiliary values of the derivative evaluation there."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from . import conventions as C
-from .dynamics import derivatives
 from .jit import njit
-from .rotor.main_rotor import N_WORK
 from .rotor.mbc import to_mbc
-
-
-@njit
-def output_vector(x, controls, params_record, out):
-    """Fill out (len(OUTPUT_NAMES),) from the state x (kernel parameter record array)."""
-    fill_outputs(x, controls, params_record[0], out)
 
 
 #: output index of each body and position state (conventions.STATE_NAMES[:12])
@@ -30,19 +23,10 @@ N_OUTPUTS = len(C.OUTPUT_NAMES)
 
 
 @njit
-def fill_outputs(x, controls, p, out):
-    """Fill out (len(OUTPUT_NAMES),) from the state x: body and position, the inflow in use,
-    multi-blade and individual flap, thrust coefficient, shaft powers (W)."""
-    xdot = np.empty(C.N_STATES)
-    aux = np.empty(C.N_AUX)
-    wk = np.empty((C.N_BLADES, N_WORK))
-    derivatives(x, controls, p, False, xdot, aux, wk)
-    outputs_from(x, aux, out)
-
-
-@njit
 def outputs_from(x, aux, out):
-    """fill_outputs given the auxiliary values aux of derivatives at (x, the controls)."""
+    """Fill out (len(OUTPUT_NAMES),) from the state x and the auxiliary values aux of
+    dynamics.derivatives at (x, the controls): body and position, the inflow in use,
+    multi-blade and individual flap, thrust coefficient, shaft powers (W)."""
     for i in range(O_BODY.shape[0]):
         out[O_BODY[i]] = x[i]
     out[O_LAM0] = aux[C.A_LAM0]

@@ -16,8 +16,8 @@ import numpy as np
 from . import conventions as C
 from .atomic import write_csv
 from .inputs import Doublet, Multistep3211, Step, parse_step  # noqa: F401 (re-exported)
-from .integrators import advance, march
-from .outputs import N_OUTPUTS, output_vector
+from .integrators import advance_from, march, record_point
+from .outputs import N_OUTPUTS
 from .trim import OperatingPoint
 
 MIN_AZIMUTH_STEP_DEG = 0.01
@@ -68,6 +68,10 @@ class Simulator:
         self.controls = self.trim_controls.copy()
         self.time = 0.0
         self._out = np.empty(N_OUTPUTS)
+        # f(x) and the aux values at (x, controls), from the last outputs: the first RK4
+        # stage of the next advance while the state and the controls stay as they are
+        self._k1 = np.empty(C.N_STATES)
+        self._aux1 = np.empty(C.N_AUX)
         self._out_valid = False
 
     def set_controls(self, controls) -> None:
@@ -83,8 +87,8 @@ class Simulator:
         """Integrate over interval (s): full steps, then one partial step."""
         if not (math.isfinite(interval) and interval >= 0):
             raise ValueError(f"interval must be finite and >= 0, got {interval!r}")
-        status = advance(self.x, self.controls, self.params.record, self.h, interval,
-                         self.method)
+        status = advance_from(self.x, self.controls, self.params.record, self.h, interval,
+                              self.method, self._k1, self._aux1, self._out_valid)
         self._out_valid = False
         if status:
             raise self.diverged(status)
@@ -109,7 +113,8 @@ class Simulator:
 
     def _fill_outputs(self) -> None:
         if not self._out_valid:
-            output_vector(self.x, self.controls, self.params.record, self._out)
+            record_point(self.x, self.controls, self.params.record, self._k1, self._aux1,
+                         self._out)
             self._out_valid = True
 
     def get_state(self) -> np.ndarray:
