@@ -39,7 +39,7 @@ SOURCE = Path(__file__).resolve().parent / "loader" / "fmi2_loader.c"
 #: the FMI 2.0.1 standard headers the loader is compiled against (Modelica Association,
 #: 2-clause BSD), as FMPy 0.3.32 ships them in fmpy/c-code: its fmi2Functions.h always
 #: exports the functions and adds no name prefix, what a shared-object FMU needs
-HEADERS = SOURCE.parent / "fmi2"
+HEADERS = SOURCE.parent / "third_party" / "fmi2"
 INNER = "pythonfmu-export.so"
 INFO = "heli_fmu_python.txt"
 PLATFORM = "linux64"

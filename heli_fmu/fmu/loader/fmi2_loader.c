@@ -28,9 +28,9 @@
  *     other than the end of the previous step return fmi2Error with a log line.
  * Anything that fails in instantiate returns NULL with one log line saying what is wrong.
  *
- * Plain C99 + POSIX and the FMI 2.0 standard's headers (fmi2/); no Python headers: the
- * few C-API functions used are looked up with dlsym.
- * Build: cc -shared -fPIC -O2 -Ifmi2 fmi2_loader.c -o <id>.so -ldl -lpthread -lm
+ * Plain C99 + POSIX and the FMI 2.0 standard's headers (third_party/fmi2/); no Python
+ * headers: the few C-API functions used are looked up with dlsym. Build:
+ *   cc -shared -fPIC -O2 -Ithird_party/fmi2 fmi2_loader.c -o <id>.so -ldl -lpthread -lm
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -55,9 +55,9 @@
 extern char **environ;
 
 /* ------------------------------------------- FMI 2.0 types: the standard's headers */
-/* fmi2/ holds the FMI 2.0.1 headers of the Modelica Association (2-clause BSD): the
- * types, the function types and the declarations of every fmi2 function, so each
- * function defined here is checked against the standard's prototype. */
+/* third_party/fmi2/ holds the FMI 2.0.1 headers of the Modelica Association (2-clause
+ * BSD): the types, the function types and the declarations of every fmi2 function, so
+ * each function defined here is checked against the standard's prototype. */
 #include "fmi2Functions.h"
 
 #define EXPORT __attribute__((visibility("default")))

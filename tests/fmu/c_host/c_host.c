@@ -18,7 +18,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2FunctionTypes.h"     /* the FMI 2.0.1 standard's (heli_fmu/fmu/loader/fmi2) */
+/* the FMI 2.0.1 standard's types (heli_fmu/fmu/loader/third_party/fmi2) */
+#include "fmi2FunctionTypes.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)
