@@ -92,3 +92,41 @@ def test_linear_model_response_at_small_amplitude(get_model, get_trim):
     d1 = np.max(np.abs(w[0.2] - w[0.1]))
     d2 = np.max(np.abs(w[0.4] - w[0.2]))
     assert 0.4 < d1 / d2 < 0.6, d1 / d2
+
+
+@pytest.mark.parametrize("inflow,integrator,step_deg", [
+    ("dynamic", "rk4", 0.5), ("updated_drees", "euler", 2.0), ("drees", "rk4", 15.0)])
+def test_reading_outputs_never_changes_the_run(get_model, get_trim, inflow, integrator,
+                                                step_deg):
+    """The Simulator (the FMU's stepping) reuses the outputs' derivative evaluation as the
+    next step's first stage while the state and the controls stay as they are: a run that
+    reads the outputs after every interval, through control changes and a state restored,
+    must end on the very bits of one that never reads them, and of march's run."""
+    from heli_fmu.simulate import Simulator, iter_chunks
+    op = get_trim(inflow, 0.1, 0.0)
+    new = op.controls + np.radians([0.5, 0.2, -0.3, 0.4])
+
+    def run(read: bool):
+        sim = Simulator(get_model(inflow), op, step_deg, integrator)
+        for k in range(60):
+            if k == 20:
+                sim.set_controls(new)
+            if read:
+                sim.outputs()
+            if k == 40:               # a step taken, then undone (an FMU state restored)
+                saved = sim.get_state()
+                sim.advance(0.02)
+                sim.outputs()
+                sim.set_state(saved)
+            sim.advance(0.01)
+        return sim.outputs()
+
+    read, unread = run(True), run(False)
+    assert read.view(np.uint64).tolist() == unread.view(np.uint64).tolist()
+    # and march (simulate), where every recorded point's evaluation is reused too
+    steps = [Step(c, float(d), 0.2) for c, d in
+             zip(("theta_0", "theta_1c", "theta_1s", "theta_tr"), new - op.controls)]
+    *_, (t, outs, _) = iter_chunks(get_model(inflow), op, 0.6, step_deg, integrator, steps,
+                                   output_interval=0.01)
+    assert t[-1] == pytest.approx(0.6)
+    assert np.abs(outs[-1] - read).max() <= 1e-12 * max(np.abs(read).max(), 1.0)
