@@ -96,6 +96,12 @@ def _arrow_column(col: np.ndarray):
     return pc.replace_with_mask(text, pa.array(differs), sub)
 
 
+def _usable_processors() -> int:
+    """Processors this process may run on (its affinity where the system says it)."""
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else os.cpu_count() or 1
+
+
 def _arrow_bytes(data: np.ndarray):
     """The CSV rows as one pyarrow buffer (ASCII), formatted column by column in C."""
     import pyarrow as pa
@@ -103,7 +109,7 @@ def _arrow_bytes(data: np.ndarray):
     if data.shape[0] == 0:
         return pa.py_buffer(b"")
     columns = [np.ascontiguousarray(data[:, j]) for j in range(data.shape[1])]
-    threads = min(FORMAT_THREADS, len(os.sched_getaffinity(0)), len(columns))
+    threads = min(FORMAT_THREADS, _usable_processors(), len(columns))
     if threads > 1 and data.shape[0] >= THREADED_ROWS:
         with ThreadPoolExecutor(threads, thread_name_prefix="heli_fmu csv") as pool:
             cols = list(pool.map(_arrow_column, columns))

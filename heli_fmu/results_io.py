@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import CSVWriter, is_stdout, open_output
+from .atomic import CSVWriter, is_stdout, is_stream, open_output
 
 PARQUET_SUFFIXES = (".parquet", ".pq")
 #: blocks handed to a BackgroundWrites and not yet written, at most (the run waits there)
@@ -116,8 +116,17 @@ class BackgroundWrites:
             self._thread.join()
 
     def abandon(self) -> None:
+        """Drop the blocks that wait (without waiting for room in the queue) and stop the
+        thread once the block it writes, if any, is written."""
         self._dropping = True
-        self._stop()
+        while True:
+            try:
+                self._queue.get_nowait()
+            except queue.Empty:
+                break
+        if self._thread.is_alive():
+            self._queue.put_nowait(None)          # room: the queue was just emptied
+            self._thread.join()
 
     def close(self) -> None:
         self._stop()
@@ -129,20 +138,23 @@ class BackgroundWrites:
 def open_table(path, columns, background: bool = False):
     """A TableWriter into ``path`` (``-`` is standard output, CSV): Parquet when the name
     ends in .parquet or .pq, CSV otherwise; with ``background`` a BackgroundWrites over
-    it. Opened through atomic.open_output, so the path is checked now, before the work,
+    it, for a regular file (a stream, standard output or a FIFO, is written by the
+    caller's thread: a write there waits for the reader, and a signal must still end the
+    run). Opened through atomic.open_output, so the path is checked now, before the work,
     and the file appears only when the block ends without an error."""
     parquet = is_parquet(path)
+    background = background and not is_stream(path)
     with open_output(path, binary=parquet) as f:
         writer = TableWriter(f, columns, parquet)
         if background:
             writer = BackgroundWrites(writer)
         try:
             yield writer
+            writer.close()
         except BaseException:
             if background:
                 writer.abandon()
             raise
-        writer.close()
 
 
 def write_table(path, columns, data) -> int:

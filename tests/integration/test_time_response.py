@@ -109,10 +109,10 @@ def test_reading_outputs_never_changes_the_run(get_model, get_trim, inflow, inte
     def run(read: bool):
         sim = Simulator(get_model(inflow), op, step_deg, integrator)
         for k in range(60):
-            if k == 20:
-                sim.set_controls(new)
             if read:
-                sim.outputs()
+                sim.outputs()         # primes the reuse with the state and the controls
+            if k == 20:
+                sim.set_controls(new)  # ... which must drop it (the FMU's do_step order)
             if k == 40:               # a step taken, then undone (an FMU state restored)
                 saved = sim.get_state()
                 sim.advance(0.02)

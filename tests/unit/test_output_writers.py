@@ -216,3 +216,47 @@ def test_failed_run_abandons_background_writes(tmp_path):
             raise RuntimeError("the run failed")
     assert list(tmp_path.iterdir()) == []
     assert not [t for t in threading.enumerate() if t.name == "heli_fmu table writer"]
+
+
+def test_a_stream_is_written_by_the_callers_thread(tmp_path):
+    """Into a FIFO (or standard output) a write waits for the reader, so background
+    writes are not used there: a signal in the run must still end it."""
+    from heli_fmu.atomic import is_stream
+    fifo = tmp_path / "stream.csv"
+    os.mkfifo(fifo)
+    (tmp_path / "file.csv").write_text("")
+    (tmp_path / "link.csv").symlink_to(fifo)
+    assert is_stream("-") and is_stream(fifo) and is_stream(tmp_path / "link.csv")
+    assert not is_stream(tmp_path / "file.csv") and not is_stream(tmp_path / "new.csv")
+    got = {}
+    reader = threading.Thread(target=lambda: got.setdefault("bytes", fifo.read_bytes()))
+    reader.start()
+    with results_io.open_table(fifo, ("a",), background=True) as w:
+        assert type(w) is results_io.TableWriter
+        w.write(np.ones((3, 1)))
+    reader.join(30)
+    assert got["bytes"] == b"a\r\n1.0\r\n1.0\r\n1.0\r\n"
+
+
+def test_a_failed_run_drops_the_blocks_that_wait(tmp_path, monkeypatch):
+    """A run that fails while the writing thread is busy and the queue is full: the
+    waiting blocks are dropped, not written, and the block being written ends first."""
+    release = threading.Event()
+    real_write = results_io.TableWriter.write
+    written = []
+
+    def slow_write(self, data):
+        release.wait(30)
+        written.append(len(data))
+        real_write(self, data)
+    monkeypatch.setattr(results_io.TableWriter, "write", slow_write)
+    out = tmp_path / "r.csv"
+    with pytest.raises(RuntimeError):
+        with results_io.open_table(out, ("a",), background=True) as w:
+            for _ in range(1 + results_io.QUEUE_BLOCKS):   # one written, the rest wait
+                w.write(np.zeros((2, 1)))
+            threading.Timer(0.5, release.set).start()      # the written block ends later
+            raise RuntimeError("the run failed")
+    assert written == [2]
+    assert list(tmp_path.iterdir()) == []
+    assert not [t for t in threading.enumerate() if t.name == "heli_fmu table writer"]
