@@ -1,10 +1,10 @@
 """Time marching (section 3.3) and the periodic inner loop of trim (section 3.1).
 
 The step is set as an azimuth increment: h = d_azimuth / Omega. Integrators: explicit
-Euler (the low-order reference) and classical RK4. ``advance`` integrates any interval H
-exactly at the configured step: floor(H/h) full steps, then one partial step for the
-rest, so any communication step of a co-simulation is honoured. ``march`` runs a whole
-grid of output points in one compiled call, recording the outputs at each.
+Euler (the low-order reference) and classical RK4. ``advance_steps`` integrates any
+interval H exactly at the configured step: floor(H/h) full steps, then one partial step
+for the rest, so any communication step of a co-simulation is honoured. ``march`` runs a
+whole grid of output points in one compiled call, recording the outputs at each.
 The trim and linearisation call the inner loop through ``converged_revolution``.
 """
 
@@ -25,7 +25,7 @@ from .rotor.main_rotor import N_WORK
 
 TWO_PI = 2.0 * math.pi
 
-#: divergence bounds of advance(): beyond them the model is meaningless
+#: divergence bounds of advance_steps(): beyond them the model is meaningless
 MAX_SPEED = 500.0       # m/s, each of u, v, w
 MAX_RATE = 50.0         # rad/s, each of p, q, r
 MAX_FLAP = 1.5          # rad, each blade
@@ -119,25 +119,26 @@ def advance_steps(x, controls, p, h, H, integrator, s, k1_ready):
 
 
 @njit
-def advance(x, controls, params_record, h, H, integrator):
-    """advance_steps for the kernel parameter record array: integrate x over H (s) at
-    step h (s) in place; 0, or 1 + the index of the first state out of its bounds."""
-    return advance_steps(x, controls, params_record[0], h, H, integrator, scratch(), False)
-
-
-@njit
-def record_point(x, controls, params_record, k1, aux1, out):
-    """The outputs at (x, controls) into out (outputs.outputs_from), leaving f(x) in k1
-    and the auxiliary values in aux1: the first stage of a step from x with these
-    controls, which advance_from can take as it is."""
-    derivatives(x, controls, params_record[0], False, k1, aux1, np.empty((N_BLADES, N_WORK)))
+def _record(x, controls, p, k1, aux1, wk, out):
+    """The outputs at (x, controls) into out (outputs.outputs_from), from f(x) into k1 and
+    the auxiliary values into aux1: the first stage of a step from x with these controls,
+    which the step can then take as it is (k1_ready)."""
+    derivatives(x, controls, p, False, k1, aux1, wk)
     outputs_from(x, aux1, out)
 
 
 @njit
+def record_point(x, controls, params_record, k1, aux1, out):
+    """_record for the kernel parameter record array (Simulator.outputs)."""
+    _record(x, controls, params_record[0], k1, aux1, np.empty((N_BLADES, N_WORK)), out)
+
+
+@njit
 def advance_from(x, controls, params_record, h, H, integrator, k1, aux1, k1_ready):
-    """advance, where with k1_ready k1 and aux1 hold f(x) and the auxiliary values at
-    (x, controls) (record_point), so the first step does not evaluate them again."""
+    """advance_steps for the kernel parameter record array: integrate x over H (s) at
+    step h (s) in place; 0, or 1 + the index of the first state out of its bounds. With
+    k1_ready, k1 and aux1 hold f(x) and the auxiliary values at (x, controls)
+    (record_point), so the first step does not evaluate them again."""
     s = scratch()
     if k1_ready:
         s.k1[:] = k1
@@ -220,6 +221,5 @@ def march(x, controls_rows, params_record, h, times, integrator, record, out_row
         # first stage of the next interval's first step: evaluated once, used twice
         k1_ready = record[i]
         if k1_ready:
-            derivatives(x, controls_rows[i], p, False, s.k1, s.aux1, s.wk)
-            outputs_from(x, s.aux1, out_rows[i])
+            _record(x, controls_rows[i], p, s.k1, s.aux1, s.wk, out_rows[i])
     return times.shape[0], 0

@@ -199,7 +199,7 @@ def check_run_size(duration: float, dt_out: float, what: str = "output interval"
                          f"{what} or a shorter duration")
 
 
-#: output points run by one compiled call (march) of iter_simulation
+#: output points run by one compiled call (march) of iter_chunks
 CHUNK_POINTS = 4096
 
 
@@ -271,18 +271,6 @@ def controls_at(trim_controls: np.ndarray, inputs, times: np.ndarray) -> np.ndar
             members = far[interval[far] == g]
             out[members, j] += inp.value(float(times[members[0]]))
     return out
-
-
-def iter_simulation(model, op: OperatingPoint, duration: float,
-                    azimuth_step_deg: float = 0.5, integrator: str = "rk4", inputs=(),
-                    output_interval: float | None = None):
-    """The rows of ``simulate`` as they are computed: (time, outputs, controls), with
-    outputs and controls fresh arrays. The run's size is checked first
-    (check_run_size); nothing is held in memory but the current block of rows."""
-    for times, outs, ctrls in iter_chunks(model, op, duration, azimuth_step_deg,
-                                          integrator, inputs, output_interval):
-        for i in range(times.shape[0]):
-            yield float(times[i]), outs[i].copy(), ctrls[i].copy()
 
 
 def simulate(model, op: OperatingPoint, duration: float, azimuth_step_deg: float = 0.5,

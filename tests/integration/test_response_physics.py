@@ -8,7 +8,7 @@ import pytest
 from heli_fmu import conventions as C
 from heli_fmu.config import load_helicopter
 from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.integrators import advance
+from heli_fmu.integrators import advance_from
 from heli_fmu.kernel_params import kernel_params, with_values
 from heli_fmu.simulate import Step
 
@@ -87,7 +87,8 @@ def test_free_rigid_body_conserves_energy_and_angular_momentum():
 
     start = invariants(x)
     for _ in range(30):
-        assert advance(x, np.zeros(4), p.record, 1e-3, 0.1, C.RK4) == 0
+        assert advance_from(x, np.zeros(4), p.record, 1e-3, 0.1, C.RK4,
+                            np.empty(C.N_STATES), np.empty(C.N_AUX), False) == 0
     end = invariants(x)
     np.testing.assert_allclose(end, start, rtol=1e-9)
     # it did move: the angular velocity turned in the body (Ixx != Izz) and it fell

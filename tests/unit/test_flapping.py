@@ -8,7 +8,7 @@ import pytest
 from heli_fmu import conventions as C
 from heli_fmu.config import load_helicopter
 from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.integrators import advance
+from heli_fmu.integrators import advance_from
 from heli_fmu.kernel_params import kernel_params, with_values
 from heli_fmu.rotor.mbc import from_mbc, to_mbc
 
@@ -39,7 +39,8 @@ def test_in_vacuo_flap_period_in_time():
     crossings, t, prev = [], 0.0, x[C.IBETA]
     # hub fixed: integrate only with the body at rest -> use tiny steps and watch beta_1
     for _ in range(4000):
-        advance(x, np.zeros(4), p.record, h, h, C.RK4)
+        advance_from(x, np.zeros(4), p.record, h, h, C.RK4, np.empty(C.N_STATES),
+                     np.empty(C.N_AUX), False)
         t += h
         if prev > 0 >= x[C.IBETA] or prev < 0 <= x[C.IBETA]:
             crossings.append(t - h * x[C.IBETA] / (x[C.IBETA] - prev))
