@@ -68,17 +68,6 @@ def is_stdout(path) -> bool:
     return str(path) == STDOUT
 
 
-def is_stream(path) -> bool:
-    """Whether ``path`` is written in place as a stream: standard output, or an existing
-    device or FIFO (symlinks followed), where a write waits for the reader."""
-    if is_stdout(path):
-        return True
-    try:
-        return not stat.S_ISREG(os.stat(os.path.realpath(os.fspath(path))).st_mode)
-    except (OSError, ValueError):
-        return False
-
-
 def check_output_path(path) -> Path | None:
     """The file that writing ``path`` changes (symlinks followed), or None for stdout.
     OutputError when it cannot be written: empty, a directory, a missing directory, no

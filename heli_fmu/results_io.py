@@ -12,13 +12,15 @@ pyarrow, atomically through the same ``atomic.open_output`` as the CSV.
 from __future__ import annotations
 
 import contextlib
+import os
 import queue
+import stat
 import threading
 from pathlib import Path
 
 import numpy as np
 
-from .atomic import CSVWriter, is_stdout, is_stream, open_output
+from .atomic import CSVWriter, is_stdout, open_output
 
 PARQUET_SUFFIXES = (".parquet", ".pq")
 #: blocks handed to a BackgroundWrites and not yet written, at most (the run waits there)
@@ -90,10 +92,6 @@ class BackgroundWrites:
     def rows(self) -> int:
         return self._writer.rows
 
-    @property
-    def columns(self) -> tuple:
-        return self._writer.columns
-
     def _run(self) -> None:
         while (data := self._queue.get()) is not None:
             if self._error is None and not self._dropping:
@@ -124,9 +122,7 @@ class BackgroundWrites:
                 self._queue.get_nowait()
             except queue.Empty:
                 break
-        if self._thread.is_alive():
-            self._queue.put_nowait(None)          # room: the queue was just emptied
-            self._thread.join()
+        self._stop()                              # room: the queue was just emptied
 
     def close(self) -> None:
         self._stop()
@@ -134,18 +130,28 @@ class BackgroundWrites:
         self._writer.close()
 
 
+def writes_regular_file(f) -> bool:
+    """Whether the open file f writes a regular file, where a write never waits for a
+    reader (not a pipe, FIFO, terminal or device, nor an object without a descriptor)."""
+    try:
+        return stat.S_ISREG(os.fstat(f.fileno()).st_mode)
+    except (AttributeError, OSError, ValueError):
+        return False
+
+
 @contextlib.contextmanager
 def open_table(path, columns, background: bool = False):
     """A TableWriter into ``path`` (``-`` is standard output, CSV): Parquet when the name
     ends in .parquet or .pq, CSV otherwise; with ``background`` a BackgroundWrites over
-    it, for a regular file (a stream, standard output or a FIFO, is written by the
-    caller's thread: a write there waits for the reader, and a signal must still end the
-    run). Opened through atomic.open_output, so the path is checked now, before the work,
-    and the file appears only when the block ends without an error."""
+    it when the output is a regular file (writes_regular_file: a stream, a pipe or a
+    FIFO, is written by the caller's thread, since a write there waits for the reader
+    and a signal must still end the run). Opened through atomic.open_output, so the path
+    is checked now, before the work, and the file appears only when the block ends
+    without an error."""
     parquet = is_parquet(path)
-    background = background and not is_stream(path)
     with open_output(path, binary=parquet) as f:
         writer = TableWriter(f, columns, parquet)
+        background = background and writes_regular_file(f)
         if background:
             writer = BackgroundWrites(writer)
         try:

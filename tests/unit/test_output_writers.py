@@ -221,13 +221,15 @@ def test_failed_run_abandons_background_writes(tmp_path):
 def test_a_stream_is_written_by_the_callers_thread(tmp_path):
     """Into a FIFO (or standard output) a write waits for the reader, so background
     writes are not used there: a signal in the run must still end it."""
-    from heli_fmu.atomic import is_stream
     fifo = tmp_path / "stream.csv"
     os.mkfifo(fifo)
-    (tmp_path / "file.csv").write_text("")
-    (tmp_path / "link.csv").symlink_to(fifo)
-    assert is_stream("-") and is_stream(fifo) and is_stream(tmp_path / "link.csv")
-    assert not is_stream(tmp_path / "file.csv") and not is_stream(tmp_path / "new.csv")
+    read_end, write_end = os.pipe()
+    with open(tmp_path / "file.csv", "w") as regular, open(os.devnull, "w") as device, \
+            os.fdopen(write_end, "w") as pipe, os.fdopen(read_end):
+        assert results_io.writes_regular_file(regular)
+        assert not results_io.writes_regular_file(device)
+        assert not results_io.writes_regular_file(pipe)
+    assert not results_io.writes_regular_file(io.StringIO())      # no descriptor
     got = {}
     reader = threading.Thread(target=lambda: got.setdefault("bytes", fifo.read_bytes()))
     reader.start()
