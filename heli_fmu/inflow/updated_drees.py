@@ -46,7 +46,6 @@ def updated_drees_inflow(T0, T_u, T_c, T_s, norm, mu, mu_z):
     """Mean induced inflow from the instantaneous thrust, eq. (2), with the thrust itself
     depending on the inflow: solved by Newton's method. Returns (lambda_0, k_c, k_s)."""
     lam0 = momentum_inflow(T0 / norm, mu, mu_z)
-    k_c, k_s = drees_coefficients(mu, mu_z + lam0)
     for _ in range(60):
         k_c, k_s = drees_coefficients(mu, mu_z + lam0)
         slope = (T_u + k_c * T_c + k_s * T_s) / norm

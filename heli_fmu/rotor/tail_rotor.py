@@ -56,8 +56,11 @@ from .momentum_newton import momentum_newton_step
 #: 3-point Gauss-Legendre rule on [0, 1]: exact for the flap moment's r^5 at most
 _GAUSS_R = (0.5 - 0.5 * math.sqrt(0.6), 0.5, 0.5 + 0.5 * math.sqrt(0.6))
 _GAUSS_W = (5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0)
-#: azimuth stations: exact for the harmonics up to 4 of the flap moment times cos, sin
+#: azimuth stations: exact for the harmonics up to 4 of the flap moment times cos, sin;
+#: the cosines and sines of psi_j = 2 pi j / _N_PSI
 _N_PSI = 8
+_COS_PSI = tuple(math.cos(2.0 * math.pi * j / _N_PSI) for j in range(_N_PSI))
+_SIN_PSI = tuple(math.sin(2.0 * math.pi * j / _N_PSI) for j in range(_N_PSI))
 
 
 @njit
@@ -68,8 +71,7 @@ def _harmonics(p, mu, lam, theta_tr, b0, b1c, b1s):
     k3 = math.tan(p.tr_delta3)
     ct = m0 = m1c = m1s = 0.0
     for j in range(_N_PSI):
-        psi = 2.0 * math.pi * j / _N_PSI
-        c, s = math.cos(psi), math.sin(psi)
+        c, s = _COS_PSI[j], _SIN_PSI[j]
         beta = b0 + b1c * c + b1s * s
         beta_d = -b1c * s + b1s * c
         m = 0.0
