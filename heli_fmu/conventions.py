@@ -30,11 +30,14 @@ BODY_STATES = ("u", "v", "w", "p", "q", "r", "theta", "phi")
 CONTROLS = ("theta_0", "theta_1c", "theta_1s", "theta_tr")
 """Main rotor collective, lateral and longitudinal cyclic, tail rotor collective (rad)."""
 
+INFLOW_STATE_NAMES = ("lambda_0", "lambda_1c", "lambda_1s")
+"""The inflow states: mean and first-harmonic induced inflow (hub-frame harmonics)."""
+
 STATE_NAMES = (
     *BODY_STATES, "psi", "x_e", "y_e", "z_e",
     *(f"beta_{k}" for k in range(1, N_BLADES + 1)),
     *(f"beta_dot_{k}" for k in range(1, N_BLADES + 1)),
-    "lambda_0", "lambda_1c", "lambda_1s",
+    *INFLOW_STATE_NAMES,
     "azimuth",
 )
 

@@ -47,7 +47,7 @@ def scratch():
 
 
 @njit
-def _step(x, controls, p, h, integrator, first, frozen, s, k1_ready):
+def one_step(x, controls, p, h, integrator, first, frozen, s, k1_ready):
     """One step of length h (s) on the states x[first:], in place, with the integrator
     EULER or RK4 (conventions); s is a Scratch. With k1_ready, s.k1 and s.aux1 already
     hold f(x) and the auxiliary values at (x, controls) and are used as they are; on
@@ -96,7 +96,7 @@ def check_state(x):
 @njit
 def advance_steps(x, controls, p, h, H, integrator, s, k1_ready):
     """Integrate x over the interval H (s) at step h (s), in place (p: KernelParams);
-    k1_ready: s.k1 and s.aux1 hold f(x) at the start (see _step).
+    k1_ready: s.k1 and s.aux1 hold f(x) at the start (see one_step).
 
     Returns 0, or 1 + the index of the first state that left its bounds (the state is
     then left as it was at the start of the failing step)."""
@@ -109,7 +109,7 @@ def advance_steps(x, controls, p, h, H, integrator, s, k1_ready):
     for i in range(n_total):
         step = h if i < n_full else rest
         x_prev[:] = x
-        _step(x, controls, p, step, integrator, 0, False, s, k1_ready and i == 0)
+        one_step(x, controls, p, step, integrator, 0, False, s, k1_ready and i == 0)
         x[IAZIMUTH] = x[IAZIMUTH] % TWO_PI
         status = check_state(x)
         if status != 0:
@@ -174,7 +174,7 @@ def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, 
                 cur[i, j] = x[IBETA + j]
             for j in range(n_rotor - 2 * N_BLADES):
                 cur[i, 2 * N_BLADES + j] = x[ILAMBDA + j]
-            _step(x, controls, p, h, RK4, IBETA, True, s, False)
+            one_step(x, controls, p, h, RK4, IBETA, True, s, False)
             for j in range(N_STATES):
                 xdot_mean[j] += s.k1[j]
             for j in range(N_AUX):

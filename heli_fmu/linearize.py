@@ -146,15 +146,21 @@ def body_derivatives(params, x, controls) -> np.ndarray:
     return xdot[:C.N_BODY].copy()
 
 
-def linearize(model, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
-    """Forward-difference A (8x8) and B (8x4) about op, for a model with ``params``
-    (KernelParams), e.g. a HelicopterModel. Raises LinearisationError."""
-    params = model.params
+def check_perturbation_scale(perturbation_scale: float) -> None:
+    """ValueError unless MIN_PERTURBATION_SCALE <= perturbation_scale <=
+    MAX_PERTURBATION_SCALE (finite)."""
     if not (np.isfinite(perturbation_scale)
             and MIN_PERTURBATION_SCALE <= perturbation_scale <= MAX_PERTURBATION_SCALE):
         raise ValueError(f"perturbation scale must be between {MIN_PERTURBATION_SCALE:g} "
                          f"(below it the trim's convergence noise dominates) and "
                          f"{MAX_PERTURBATION_SCALE:g}, got {perturbation_scale!r}")
+
+
+def linearize(model, op: OperatingPoint, perturbation_scale: float = 0.1) -> LinearModel:
+    """Forward-difference A (8x8) and B (8x4) about op, for a model with ``params``
+    (KernelParams), e.g. a HelicopterModel. Raises LinearisationError."""
+    params = model.params
+    check_perturbation_scale(perturbation_scale)
     f0 = body_derivatives(params, op.x0, op.controls)
     A = np.empty((C.N_BODY, C.N_BODY))
     B = np.empty((C.N_BODY, len(C.CONTROLS)))

@@ -51,8 +51,9 @@ import numpy as np
 
 from . import conventions as C
 from .dynamics import derivatives, work_arrays
-from .linearize import (BASELINE_CONTROL, BASELINE_STATE, MAX_PERTURBATION_SCALE,
-                        MIN_PERTURBATION_SCALE, LinearModel)
+from .integrators import one_step, scratch
+from .linearize import (BASELINE_CONTROL, BASELINE_STATE, LinearModel,
+                        check_perturbation_scale)
 from .rotor.mbc import from_mbc, to_mbc
 from .trim import STEPS_PER_REV, TrimError
 
@@ -60,7 +61,7 @@ FLAP_STATES = C.MBC_NAMES
 """Multi-blade flap coordinates (rad): coning, longitudinal, lateral, differential."""
 FLAP_RATE_STATES = tuple(f"{n}_dot" for n in C.MBC_NAMES)
 """Their time derivatives (rad/s), d/dt in the fixed frame (not the blade rates)."""
-INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
+INFLOW_STATES = C.INFLOW_STATE_NAMES
 """Pitt-Peters inflow states (non-dimensional, hub-frame harmonics already)."""
 
 BASELINE_FLAP = 0.1          # rad
@@ -136,24 +137,12 @@ def trim_orbit(p, op, azimuth_samples: int) -> list:
     h = 2 * math.pi / STEPS_PER_REV / p.Omega
     x = op.x0.copy()
     x[C.IAZIMUTH] = 0.0
-    first = C.IBETA
-    xdot, aux, wk = work_arrays()
-
-    def f(y):
-        derivatives(y, op.controls, p.record[0], True, xdot, aux, wk)
-        d = xdot.copy()
-        d[:first] = 0.0
-        return d
-
+    s = scratch()
     orbit = []
     for i in range(STEPS_PER_REV):
         if i % every == 0:
             orbit.append(x.copy())
-        k1 = f(x)
-        k2 = f(x + 0.5 * h * k1)
-        k3 = f(x + 0.5 * h * k2)
-        k4 = f(x + h * k3)
-        x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        one_step(x, op.controls, p.record[0], h, C.RK4, C.IBETA, True, s, False)
     return orbit
 
 
@@ -172,10 +161,7 @@ def linearize_rotor_states(model, op, perturbation_scale: float = 0.1,
     Returns:
         RotorStateLinearModel with 16 states (19 with dynamic inflow), 4 controls.
     """
-    if not (np.isfinite(perturbation_scale)
-            and MIN_PERTURBATION_SCALE <= perturbation_scale <= MAX_PERTURBATION_SCALE):
-        raise ValueError(f"perturbation scale must be between {MIN_PERTURBATION_SCALE:g} "
-                         f"and {MAX_PERTURBATION_SCALE:g}, got {perturbation_scale!r}")
+    check_perturbation_scale(perturbation_scale)
     p = model.params
     dynamic = p.inflow == C.DYNAMIC
     states = rotor_state_names(dynamic)

@@ -14,7 +14,6 @@ from collections import OrderedDict
 
 from . import conventions as C
 from .config import Helicopter, load_helicopter
-from .inflow_registry import InflowModel, by_id
 from .kernel_params import DEFAULT_STATIONS, kernel_params
 from .linearize import LinearModel, linearize
 from .simulate import SimulationResult, Simulator, simulate
@@ -32,11 +31,6 @@ class HelicopterModel:
         if not isinstance(stations, int) or stations < 2:
             raise ValueError(f"blade stations must be an integer >= 2, got {stations!r}")
         self.params = kernel_params(self.helicopter, self.inflow_id, stations)
-
-    @property
-    def inflow_entry(self) -> InflowModel:
-        """The inflow model's registry entry (inflow_registry.py)."""
-        return by_id(self.inflow_id)
 
     def trim(self, condition: FlightCondition | None = None,
              initial: OperatingPoint | None = None) -> OperatingPoint:

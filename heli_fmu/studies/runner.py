@@ -25,7 +25,7 @@ from .settings import AZIMUTH_STEP_DEG, OUTPUT_AZIMUTH_DEG, STEP_TIME, Settings
 FAILURES = (TrimError, LinearisationError, SimulationDiverged)
 """The documented ways a case can fail; anything else is a bug and propagates."""
 
-INFLOW_STATES = ("lambda_0", "lambda_1c", "lambda_1s")
+INFLOW_STATES = C.INFLOW_STATE_NAMES
 
 
 @dataclass
