@@ -32,14 +32,10 @@ def test_error_is_one_line_and_its_status(capsys, cls, status):
     assert capsys.readouterr().err == "heli-fmu: error: the reason\n"
 
 
-def test_linearisation_error_is_a_model_failure(capsys, monkeypatch):
-    """heli_fmu.linearize.LinearisationError (a stand-in where it does not exist yet)."""
-    from heli_fmu import linearize
-    cls = getattr(linearize, "LinearisationError", None)
-    if cls is None:
-        cls = type("LinearisationError", (RuntimeError,), {})
-        monkeypatch.setattr(linearize, "LinearisationError", cls, raising=False)
-    assert run_command(raising(cls("singular")), None) == 1
+def test_linearisation_error_is_a_model_failure(capsys):
+    """heli_fmu.linearize.LinearisationError is a model failure (status 1)."""
+    from heli_fmu.linearize import LinearisationError
+    assert run_command(raising(LinearisationError("singular")), None) == 1
     assert capsys.readouterr().err == "heli-fmu: error: singular\n"
 
 

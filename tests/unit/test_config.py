@@ -255,6 +255,5 @@ def test_shipped_names_and_paths():
 @pytest.mark.parametrize("name", ["bo105", "lynx"])
 def test_the_shipped_helicopters_load(name):
     from heli_fmu.config import helicopter_names
-    if name not in helicopter_names():
-        pytest.skip(f"heli_fmu/data/{name}.toml is not shipped yet")
+    assert name in helicopter_names()
     assert load_helicopter(name).main_rotor.blades == 4

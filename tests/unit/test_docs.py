@@ -22,8 +22,6 @@ QUICK_START = (
     "python3 -m venv .venv && .venv/bin/pip install -e \".[test]\" && .venv/bin/python -m "
     "pytest -q\n",
 )
-#: pages written in parallel with this test: a link to one is accepted while it is missing
-PENDING = {ROOT / "docs" / "architecture.md"}
 LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 
 
@@ -44,8 +42,7 @@ def test_readme_says_how_to_activate_the_environment_before_the_commands():
 
 def test_readme_links_every_docs_page():
     links = set(LINK.findall(README.read_text(encoding="utf-8")))
-    pages = {p.relative_to(ROOT).as_posix() for p in DOCS} | {
-        p.relative_to(ROOT).as_posix() for p in PENDING}
+    pages = {p.relative_to(ROOT).as_posix() for p in DOCS}
     assert sorted(pages - links) == []
 
 
@@ -104,8 +101,7 @@ def broken_links(path: Path) -> list:
         name, _, anchor = target.partition("#")
         file = (path.parent / name).resolve() if name else path
         if not file.exists():
-            if file not in PENDING:
-                missing.append(target)
+            missing.append(target)
         elif anchor and file.suffix == ".md" and anchor not in anchors(file):
             missing.append(target)
     return missing

@@ -18,8 +18,6 @@ ROOT = Path(__file__).resolve().parents[2]
 #: kernel fields computed in kernel_params (not a copy of one parameter)
 DERIVED = {"e_R", "S_beta", "I_beta", "K_beta", "tilt_c", "tilt_s", "norm_force", "r_bar",
            "dr", "tr_sigma", "inflow"}
-#: fields for the airframe physics that is still to come (no kernel reads them yet)
-PENDING = {f for f in KernelParams._fields[KernelParams._fields.index("kappa"):]} - {"record"}
 
 
 def test_the_papers_kernel_values_are_those_before_the_table():
@@ -51,7 +49,7 @@ def test_every_kernel_field_but_the_pending_ones_is_read_by_a_kernel():
     skip = {"kernel_params.py", "config.py", "parameters.py"}
     source = "\n".join(f.read_text() for f in (ROOT / "heli_fmu").rglob("*.py")
                        if f.name not in skip)
-    unused = [f for f in set(KernelParams._fields) - {"record", "inflow"} - PENDING
+    unused = [f for f in set(KernelParams._fields) - {"record", "inflow"}
               if not re.search(rf"(\.{f}\b|\[\"{f}\"\])", source)]
     assert unused == []
 
