@@ -44,6 +44,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .. import conventions as C
+from ..linearize import BASELINE_STATE
 from ..trim import FlightCondition
 from .bandwidth import RATE, attitude_bandwidth, reference_frequency
 from .boundaries import NOT_ASSESSED, Boundaries, assess as assess_level, load_boundaries
@@ -293,8 +294,7 @@ def assess(model, condition: FlightCondition | None = None, *, fmu=None, boundar
 
 #: the scale of each body state in a mode's shape (the paper's baseline perturbations:
 #: 1 m/s, 0.1 rad/s, 0.1 rad), to name a mode by the state that moves most
-_BODY_SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "p": 0.1, "q": 0.1, "r": 0.1, "theta": 0.1,
-               "phi": 0.1}
+_BODY_SCALE = dict(zip(C.BODY_STATES, BASELINE_STATE.tolist()))
 
 
 def _modes(lin, out) -> dict:
@@ -302,7 +302,6 @@ def _modes(lin, out) -> dict:
     with its natural frequency below the lowest pitch or roll bandwidth found (the
     attitude response slower than the band the bandwidth criterion covers; 2 rad/s if
     none), named by its dominant body state in the baseline-scaled mode shape."""
-    import numpy as np
     wn, zeta, poles = lin.damp()
     values, vectors = np.linalg.eig(np.asarray(lin.A))
     body = [i for i, name in enumerate(lin.states) if name in _BODY_SCALE]
