@@ -20,9 +20,7 @@ from ..fmu.harness import Case as RunCase
 from ..inputs import Step
 from ..studies import (AZIMUTH_STEP_DEG, COMPARED_INFLOWS, CYCLIC_MUS, DURATION, STEP_DEG,
                        STEP_TIME, TABLE4_MU, TURN_MU, TURN_RATE_DEG_S, TURN_STEP_DEG)
-
-#: ControlInputs ``input_kind`` values (a plain FMI Integer, see control_inputs_fmu)
-INPUT_KINDS = ("none", "step", "doublet", "3211")
+from .control_inputs_interface import INPUT_KINDS  # ControlInputs input_kind values
 
 
 @dataclass(frozen=True)
