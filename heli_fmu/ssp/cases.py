@@ -46,11 +46,6 @@ class Case(RunCase):
     time: float = STEP_TIME
     kind: str = "step"
 
-    @property
-    def azimuth_step(self) -> float:
-        """The helicopter's integration step as an azimuth increment (rad)."""
-        return math.radians(self.azimuth_step_deg)
-
     def __post_init__(self):
         C.inflow_id(self.inflow)
         C.integrator_id(self.integrator)
@@ -63,12 +58,11 @@ class Case(RunCase):
 
     @property
     def helicopter_parameters(self) -> dict:
-        """The flight-condition parameters of the Helicopter FMU (besides Tables 1-2)."""
-        from ..fmu.interface import enum_value
-        return {"inflow_model": enum_value("InflowModel", self.inflow),
-                "mu": float(self.mu), "turn_rate": float(self.turn_rate),
-                "azimuth_step": float(self.azimuth_step),
-                "integrator": enum_value("Integrator", self.integrator),
+        """The flight-condition parameters of the Helicopter FMU (besides Tables 1-2): the
+        harness's start values, in the order of the .ssv files, and inputs_are_offsets."""
+        sv = self.start_values()
+        return {**{k: sv[k] for k in ("inflow_model", "mu", "turn_rate", "azimuth_step",
+                                      "integrator")},
                 "inputs_are_offsets": False}
 
     @property
