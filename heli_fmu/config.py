@@ -408,6 +408,13 @@ def helicopter_names() -> list[str]:
     return [n for n, f in SHIPPED.items() if data.joinpath(f).is_file()]
 
 
+def unknown_helicopter_message(name) -> str:
+    """The one-line reason for a ``helicopter`` value that names no shipped helicopter
+    (the FMU's and the SSP runner's)."""
+    return (f"helicopter {str(name)!r:.80} is not a shipped helicopter; valid: "
+            f"{', '.join(helicopter_names())}")
+
+
 def load_helicopter(name_or_path: str | Path | None = None) -> Helicopter:
     """Load a helicopter: None is the paper's (Tables 1-2); a shipped name (``paper``,
     ``bo105``, ``lynx``: heli_fmu/data/<name>.toml) or the path of a TOML file."""

@@ -50,7 +50,8 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from .. import __version__
 from .. import conventions as C
-from ..config import ConfigError, helicopter_names, load_helicopter
+from ..config import (ConfigError, helicopter_names, load_helicopter,
+                      unknown_helicopter_message)
 from ..model import HelicopterModel, ModelCache
 from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, SimulationDiverged
 from ..trim import FlightCondition, OperatingPoint, TrimError
@@ -80,12 +81,6 @@ def _base_parameters(name) -> dict | None:
         heli = load_helicopter(name).parameters()
         _BASES[name] = {n: _TYPES[n](heli[n]) for n in I.HELICOPTER_PARAMETERS}
     return _BASES[name]
-
-
-def unknown_helicopter(name) -> str:
-    """The one-line reason for a ``helicopter`` value that names no shipped helicopter."""
-    return (f"helicopter {str(name)!r:.80} is not a shipped helicopter; valid: "
-            f"{', '.join(helicopter_names())}")
 
 
 def _cached_model(name: str, inflow: str, values: dict) -> HelicopterModel:
@@ -187,7 +182,8 @@ def state_problem(state) -> str | None:
         if bad:
             return f"built from: {bad}"
         if _base_parameters(state["built_from"]["helicopter"]) is None:
-            return f"built from: {unknown_helicopter(state['built_from']['helicopter'])}"
+            return ("built from: "
+                    f"{unknown_helicopter_message(state['built_from']['helicopter'])}")
         if not _reals(state["sim"], C.N_STATES + 5):
             return f"its simulator state is not {C.N_STATES + 5} finite numbers"
         trim = state["trim"]
@@ -309,7 +305,7 @@ class HelicopterAdapter(Fmi2Slave):
         self._values["helicopter"] = name if isinstance(name, str) else str(name)
         base = _base_parameters(name)
         if base is None:
-            self._log(unknown_helicopter(name), Fmi2Status.error)
+            self._log(unknown_helicopter_message(name), Fmi2Status.error)
             return
         for n, x in base.items():
             if n not in self._explicit:
@@ -359,7 +355,7 @@ class HelicopterAdapter(Fmi2Slave):
                 f"{MAX_AZIMUTH_STEP_DEG} deg, got {az!r} rad ({az_deg:g} deg)")
         name = vals["helicopter"]
         if _base_parameters(name) is None:
-            raise FMUParameterError(unknown_helicopter(name))
+            raise FMUParameterError(unknown_helicopter_message(name))
         try:
             model = _cached_model(name, inflow, vals)
         except ConfigError as exc:

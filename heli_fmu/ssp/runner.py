@@ -256,10 +256,9 @@ def _check_helicopter(comp: Component, where: str) -> None:
 def _shipped(name) -> str:
     """A shipped helicopter's name (the FMU's ``helicopter`` parameter); ConfigError
     listing the valid names."""
-    from ..config import ConfigError, helicopter_names
+    from ..config import ConfigError, helicopter_names, unknown_helicopter_message
     if name not in helicopter_names():
-        raise ConfigError(f"helicopter {str(name)!r:.80} is not a shipped helicopter; "
-                          f"valid: {', '.join(helicopter_names())}")
+        raise ConfigError(unknown_helicopter_message(name))
     return name
 
 
