@@ -76,6 +76,12 @@ def unit_definitions(root: ET.Element, used_units: set) -> None:
             ET.SubElement(ue, "DisplayUnit", name=dname, factor=xml_value(factor))
 
 
+def xml_document(root: ET.Element) -> bytes:
+    """Indented XML with its declaration (a modelDescription.xml; the SSP files too)."""
+    ET.indent(root)
+    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
+
+
 def patch_variables(xml_bytes: bytes, variables, *, default_experiment: dict,
                     enumerations: dict | None = None, initial_unknowns=(I.OUTPUT,),
                     dependencies: str | None = None, keep_starts: bool = False,
@@ -141,8 +147,7 @@ def patch_variables(xml_bytes: bytes, variables, *, default_experiment: dict,
             attrs = {} if dependencies is None else {"dependencies": dependencies}
             ET.SubElement(iu, "Unknown", index=str(i), **attrs)
 
-    ET.indent(root)
-    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
+    return xml_document(root)
 
 
 def patch_model_description(xml_bytes: bytes, osp: bool = False,

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from .. import conventions as C
 from ..fmu.model_description import UNITS, xml_value
+from ..fmu.model_description import xml_document as xml_bytes  # archive.py's name for it
 from .control_inputs_interface import variables as _control_inputs_variables
 
 NS = {
@@ -45,12 +46,6 @@ def q(tag: str) -> str:
     """'ssd:Component' -> '{namespace}Component'."""
     prefix, local = tag.split(":")
     return f"{{{NS[prefix]}}}{local}"
-
-
-def xml_bytes(root: ET.Element) -> bytes:
-    """Indented XML with its declaration."""
-    ET.indent(root)
-    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8")
 
 
 def _write_xml(root: ET.Element, path: Path) -> None:
