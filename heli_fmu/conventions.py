@@ -97,6 +97,9 @@ UNIFORM, DREES, UPDATED_DREES, DYNAMIC = (_inflow_registry.by_name(n).id for n i
 INTEGRATORS = ("euler", "rk4")
 EULER, RK4 = range(2)
 
+KNOT = 1852.0 / 3600.0
+"""m/s per knot (the international knot, 1852 m per hour)."""
+
 
 def inflow_id(name: str) -> int:
     """Model id for an inflow name; accepts 'updated-drees' as well as 'updated_drees'."""

@@ -17,8 +17,8 @@ from .. import conventions as C
 NEGATIVE_NUMBER = re.compile(
     r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 
-#: m/s per knot (international knot, 1852 m per hour)
-KNOT = 1852.0 / 3600.0
+#: m/s per knot (conventions.KNOT)
+KNOT = C.KNOT
 
 
 class OneLineParser(argparse.ArgumentParser):

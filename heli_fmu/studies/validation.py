@@ -42,6 +42,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .. import conventions as C
+from ..conventions import KNOT
 from ..config import load_helicopter
 from ..model import HelicopterModel
 from ..trim import FlightCondition, TrimError
@@ -55,7 +56,6 @@ from .report import (
 )
 from .table3 import fmt_mode, mode_groups
 
-KNOT = 1852.0 / 3600.0                   # m/s
 SPEEDS_KT = tuple(range(0, 141, 10))     # the trim grid of the brief: 0-140 kt every 10 kt
 QUICK_SPEEDS_KT = (0, 50, 100)           # reproduce --quick: a smoke test
 AIRCRAFT = ("bo105", "lynx")

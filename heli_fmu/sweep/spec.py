@@ -47,10 +47,10 @@ from typing import Any
 import numpy as np
 
 from .. import conventions as C
+from ..conventions import KNOT
 from ..config import PARAMETER_INFO, ConfigError, Helicopter, load_helicopter
 from ..trim import FlightCondition
 
-KNOT = 1852.0 / 3600.0            # m/s
 FOOT = 0.3048                     # m
 #: ISA troposphere (ICAO Doc 7488): sea-level density, lapse rate, exponent g/(R L) - 1
 ISA_RHO0, ISA_T0, ISA_LAPSE, ISA_EXPONENT = 1.225, 288.15, 0.0065, 4.25588
