@@ -41,10 +41,7 @@ def error_classes() -> tuple[tuple, tuple]:
     from ..ssp.runner import SSPError, SSPRunError
     bad_input = (CLIError, ConfigError, OutputError, EcosUnavailable, OSError)
     failed = (trim.TrimError, simulate.SimulationDiverged, FMURunError, SSPRunError,
-              BuildError, SSPBuildError)
-    lin_error = getattr(linearize, "LinearisationError", None)
-    if lin_error is not None:
-        failed += (lin_error,)
+              BuildError, SSPBuildError, linearize.LinearisationError)
     # SSPRunError is an SSPError: the failures are tested first
     return bad_input + (SSPError,), failed
 
