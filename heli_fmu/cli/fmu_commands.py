@@ -97,14 +97,14 @@ def cmd_fmu_run(args) -> int:
 def cmd_validate_fmu(args) -> int:
     from ..fmu import harness
     fmu = check_fmu(args.fmu)
+    cases = harness.validation_cases(args.helicopter)
+    if args.cross_check and not cases[0].uses_default_parameters():   # before the run
+        raise CLIError("--cross-check needs the FMU's default helicopter (an importer "
+                       "sets no parameters): leave out --helicopter")
     report = harness.validate_against_native(
-        fmu, harness.validation_cases(args.helicopter), tolerance=args.tolerance,
-        progress=Progress(args.quiet).stage)
+        fmu, cases, tolerance=args.tolerance, progress=Progress(args.quiet).stage)
     print(report.table())
     if args.cross_check:
-        if not report.cases[0].uses_default_parameters():
-            raise CLIError("--cross-check needs the FMU's default helicopter (an importer "
-                           "sets no parameters): leave out --helicopter")
         harness.write_cross_check(args.cross_check, fmu, report.cases[0],
                                   report.fmu_results[0])
         print(f"wrote cross-check folder {args.cross_check}/ ({report.cases[0].name})")
