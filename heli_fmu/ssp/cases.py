@@ -20,9 +20,7 @@ from ..fmu.harness import Case as RunCase
 from ..inputs import Step
 from ..studies import (AZIMUTH_STEP_DEG, COMPARED_INFLOWS, CYCLIC_MUS, DURATION, STEP_DEG,
                        STEP_TIME, TABLE4_MU, TURN_MU, TURN_RATE_DEG_S, TURN_STEP_DEG)
-
-#: ControlInputs ``input_kind`` values (a plain FMI Integer, see control_inputs_fmu)
-INPUT_KINDS = ("none", "step", "doublet", "3211")
+from .control_inputs_interface import INPUT_KINDS  # ControlInputs input_kind values
 
 
 @dataclass(frozen=True)
@@ -48,11 +46,6 @@ class Case(RunCase):
     time: float = STEP_TIME
     kind: str = "step"
 
-    @property
-    def azimuth_step(self) -> float:
-        """The helicopter's integration step as an azimuth increment (rad)."""
-        return math.radians(self.azimuth_step_deg)
-
     def __post_init__(self):
         C.inflow_id(self.inflow)
         C.integrator_id(self.integrator)
@@ -65,12 +58,11 @@ class Case(RunCase):
 
     @property
     def helicopter_parameters(self) -> dict:
-        """The flight-condition parameters of the Helicopter FMU (besides Tables 1-2)."""
-        from ..fmu.interface import enum_value
-        return {"inflow_model": enum_value("InflowModel", self.inflow),
-                "mu": float(self.mu), "turn_rate": float(self.turn_rate),
-                "azimuth_step": float(self.azimuth_step),
-                "integrator": enum_value("Integrator", self.integrator),
+        """The flight-condition parameters of the Helicopter FMU (besides Tables 1-2): the
+        harness's start values, in the order of the .ssv files, and inputs_are_offsets."""
+        sv = self.start_values()
+        return {**{k: sv[k] for k in ("inflow_model", "mu", "turn_rate", "azimuth_step",
+                                      "integrator")},
                 "inputs_are_offsets": False}
 
     @property
