@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from collections import OrderedDict
 
-from . import conventions as C
-from .config import Helicopter, load_helicopter
-from .kernel_params import DEFAULT_STATIONS, kernel_params
-from .linearize import LinearModel, linearize
-from .simulate import SimulationResult, Simulator, simulate
-from .trim import FlightCondition, OperatingPoint, trim_with_continuation
+from .physics import conventions as C
+from .data.config import Helicopter, load_helicopter
+from .physics.kernel_params import DEFAULT_STATIONS, kernel_params
+from .solvers.linearize import LinearModel, linearize
+from .solvers.simulate import SimulationResult, Simulator, simulate
+from .solvers.trim import FlightCondition, OperatingPoint, trim_with_continuation
 
 
 class HelicopterModel:

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 
 @functools.lru_cache(maxsize=None)

@@ -5,6 +5,8 @@
 - 1: the model or the FMU could not do it, the same one line (TrimError,
   SimulationDiverged, LinearisationError, FMURunError, SSPRunError, and a build that
   failed: BuildError, SSPBuildError);
+- 2 also for a command whose extra is not installed: one line naming the pip command
+  (``heli_fmu.extras``);
 - 130: Ctrl-C; 128 + n: SIGTERM or SIGHUP (both raise ``Terminated`` so that every
   ``finally`` runs: temporary files and folders, child processes).
 """
@@ -13,6 +15,8 @@ from __future__ import annotations
 
 import signal
 import sys
+
+from ..extras import missing_extra_message
 
 
 class CLIError(Exception):
@@ -31,9 +35,9 @@ class Terminated(BaseException):
 def error_classes() -> tuple[tuple, tuple]:
     """(exit status 2 classes, exit status 1 classes). Imported here, when a command runs,
     so that ``heli-fmu --help`` loads no numerical code."""
-    from .. import linearize, simulate, trim
-    from ..atomic import OutputError
-    from ..config import ConfigError
+    from ..solvers import linearize, simulate, trim
+    from ..output.atomic import OutputError
+    from ..data.config import ConfigError
     from ..fmu.build import BuildError
     from ..fmu.harness import FMURunError
     from ..ssp.ecos import EcosUnavailable
@@ -48,20 +52,31 @@ def error_classes() -> tuple[tuple, tuple]:
 
 def run_command(func, args) -> int:
     """Run ``func(args)`` and turn what it raises into the exit status (module docstring)."""
-    bad_input, failed = error_classes()
-    with signals_raise():
-        try:
-            return func(args)
-        except failed as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            return 1
-        except bad_input as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            return 2
-        except KeyboardInterrupt:
-            return 130
-        except Terminated as exc:
-            return 128 + exc.signum
+    try:
+        bad_input, failed = error_classes()
+        with signals_raise():
+            return _run(func, args, bad_input, failed)
+    except ImportError as exc:
+        message = missing_extra_message(exc, f"heli-fmu {getattr(args, 'command', '')}")
+        if message is None:
+            raise
+        print(f"heli-fmu: error: {message}", file=sys.stderr)
+        return 2
+
+
+def _run(func, args, bad_input, failed) -> int:
+    try:
+        return func(args)
+    except failed as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 1
+    except bad_input as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except Terminated as exc:
+        return 128 + exc.signum
 
 
 class signals_raise:

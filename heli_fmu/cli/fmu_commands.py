@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .errors import CLIError
 from .model_commands import add_speed_args, resolve_mu, say
 from .progress import Progress
@@ -21,10 +21,10 @@ def case_from_args(args):
     """The harness Case of fmu-run's arguments (every value checked; no FMU opened). The
     FMU flies the shipped helicopter of --helicopter (default the paper's): --speed-kt
     uses its tip speed."""
-    from ..config import load_helicopter
+    from ..data.config import load_helicopter
     from ..fmu.harness import Case
-    from ..simulate import check_azimuth_step, check_run_size, parse_step
-    from ..trim import FlightCondition
+    from ..solvers.simulate import check_azimuth_step, check_run_size, parse_step
+    from ..solvers.trim import FlightCondition
     resolve_mu(args, load_helicopter(args.helicopter))
     try:
         steps = tuple(parse_step(s) for s in args.step)
@@ -74,7 +74,7 @@ def check_fmu(path: str) -> Path:
 def cmd_fmu_run(args) -> int:
     import numpy as np
 
-    from ..atomic import CSVWriter, open_output
+    from ..output.atomic import CSVWriter, open_output
     from ..fmu import harness
     case = case_from_args(args)           # the arguments first: no FMU is opened for them
     fmu = check_fmu(args.fmu)
@@ -124,7 +124,7 @@ def value_errors_as_cli_errors(func):
 
 def add_fmu_helicopter_arg(p) -> None:
     """--helicopter NAME: a shipped helicopter, the FMU's `helicopter` parameter."""
-    from ..config import helicopter_names
+    from ..data.config import helicopter_names
     from ..fmu import interface as I
     p.add_argument("--helicopter", choices=helicopter_names(), default=I.DEFAULT_HELICOPTER,
                    help=f"the shipped helicopter the FMU flies (its `helicopter` parameter; "
@@ -135,7 +135,7 @@ def add_commands(sub) -> None:
     """fmu-run and validate-fmu."""
     from ..fmu import interface as I
     from ..fmu.harness import TOLERANCE
-    from ..simulate import MAX_DURATION, MAX_OUTPUT_ROWS
+    from ..solvers.simulate import MAX_DURATION, MAX_OUTPUT_ROWS
 
     p = sub.add_parser("fmu-run", help="run the FMU (fmpy) for trim-held step inputs, to CSV")
     p.add_argument("fmu", help="the FMU, e.g. dist/Helicopter.fmu")

@@ -11,7 +11,7 @@ from .model_commands import add_flight_args, model_and_condition, say
 
 def cmd_hq(args) -> int:
     from ..hq.report import assess_and_write
-    from ..linearize_rotor import linearize_rotor_states
+    from ..solvers.linearize_rotor import linearize_rotor_states
     model, cond = model_and_condition(args)
     for flag, path in (("--fmu", args.fmu), ("--boundaries", args.boundaries)):
         if path is not None and not Path(path).is_file():

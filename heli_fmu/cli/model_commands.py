@@ -7,7 +7,7 @@ import json
 import math
 import sys
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .errors import CLIError
 from .types import KNOT, finite, in_range, inflow_model, non_negative, output_path, positive
 
@@ -44,7 +44,7 @@ def add_flight_args(p, default_inflow: str = "drees") -> None:
 def resolve_mu(args, heli) -> float:
     """args.mu, or args.speed_kt as mu = V / (Omega R) of heli; sets args.mu. A speed that
     gives no valid advance ratio is a CLIError naming both."""
-    from ..trim import FlightCondition
+    from ..solvers.trim import FlightCondition
     if getattr(args, "speed_kt", None) is None:
         args.mu = 0.0 if args.mu is None else args.mu
         return args.mu
@@ -60,13 +60,13 @@ def resolve_mu(args, heli) -> float:
 
 def load_helicopter(args):
     """The helicopter of --helicopter (a shipped name or a TOML path; default the paper's)."""
-    from ..config import load_helicopter as load
+    from ..data.config import load_helicopter as load
     return load(getattr(args, "helicopter", None))
 
 
 def model_and_condition(args):
     from ..model import HelicopterModel
-    from ..trim import FlightCondition
+    from ..solvers.trim import FlightCondition
     heli = load_helicopter(args)
     resolve_mu(args, heli)
     model = HelicopterModel(heli, inflow=args.inflow)
@@ -100,7 +100,7 @@ def cmd_linearize(args) -> int:
     model, op = _model_and_trim(args)
     try:
         if args.rotor_states:
-            from ..linearize_rotor import linearize_rotor_states
+            from ..solvers.linearize_rotor import linearize_rotor_states
             lin = linearize_rotor_states(model, op, args.perturbation_scale)
         else:
             lin = model.linearize(op, args.perturbation_scale)
@@ -125,8 +125,8 @@ def cmd_simulate(args) -> int:
     own while the next is run."""
     import numpy as np
 
-    from ..results_io import open_table
-    from ..simulate import COLUMNS, check_run_size, iter_chunks, parse_step, time_step
+    from ..output.results_io import open_table
+    from ..solvers.simulate import COLUMNS, check_run_size, iter_chunks, parse_step, time_step
     try:
         steps = [parse_step(s) for s in args.step]
     except ValueError as exc:
@@ -202,7 +202,7 @@ def add_commands(sub) -> None:
 
     p = sub.add_parser("linearize", help="A, B and eigenvalues about trim")
     add_flight_args(p)
-    from ..linearize import MAX_PERTURBATION_SCALE, MIN_PERTURBATION_SCALE
+    from ..solvers.linearize import MAX_PERTURBATION_SCALE, MIN_PERTURBATION_SCALE
     p.add_argument("--perturbation-scale", default=0.1,
                    type=in_range(MIN_PERTURBATION_SCALE, MAX_PERTURBATION_SCALE,
                                  include_lo=True,
@@ -221,7 +221,7 @@ def add_commands(sub) -> None:
     add_flight_args(p, default_inflow="dynamic")
     p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
                    help="step input, e.g. theta_0=1.0@0.5 (repeatable)")
-    from ..simulate import MAX_DURATION, MAX_OUTPUT_ROWS
+    from ..solvers.simulate import MAX_DURATION, MAX_OUTPUT_ROWS
     p.add_argument("--duration", type=in_range(0.0, MAX_DURATION, "s"), default=5.0,
                    help=f"seconds (at most {MAX_DURATION:g})")
     p.add_argument("--azimuth-step", type=positive, default=0.5, help="degrees")

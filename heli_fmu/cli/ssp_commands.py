@@ -14,7 +14,7 @@ from .types import in_range, output_path
 def cmd_ssp_run(args) -> int:
     """Exit status 2 for a bad archive or a value an FMU refuses (SSPError), 1 when the
     simulation fails (SSPRunError, the FMU's reason in the message)."""
-    from ..atomic import check_output_path
+    from ..output.atomic import check_output_path
     from ..ssp import runner
     check_output_path(args.output)        # an unwritable path fails before the run
     result = runner.run(args.archive, args.step_size, args.duration, args.helicopter)
@@ -45,9 +45,9 @@ def cmd_ssp_build(args) -> int:
 
 def add_commands(sub) -> None:
     """ssp-run, ecos and ssp-build."""
-    from ..config import helicopter_names
+    from ..data.config import helicopter_names
     from ..fmu.interface import MAX_COMMUNICATION_STEP, MIN_COMMUNICATION_STEP
-    from ..simulate import MAX_DURATION
+    from ..solvers.simulate import MAX_DURATION
     p = sub.add_parser("ssp-run", help="simulate an SSP archive with libcosim, to CSV")
     p.add_argument("archive", help="dist/<case>.ssp (or an SSP folder, or its .ssd)")
     p.add_argument("--output", required=True, type=output_path,

@@ -10,7 +10,7 @@ import argparse
 import math
 import re
 
-from .. import conventions as C
+from ..physics import conventions as C
 
 #: what a negative number looks like on the command line (argparse's own pattern takes
 #: only -1 and -1.5, so "--turn-rate -1e9" or "-inf" would be read as an option)

@@ -5,8 +5,9 @@ then ControlInputs.fmu and the SSP archives (heli_fmu/ssp/build.py).
 
 Steps:
 
-1. stage a clean copy of the ``heli_fmu`` package (no __pycache__, numba cache files,
-   tests or results), ``requirements.txt`` (numpy, scipy, numba: the installed versions as
+1. stage a clean copy of the part of the ``heli_fmu`` package the slave imports (the
+   core: data, physics, output, solvers, model; and fmu/slave.py with fmu/interface.py;
+   ``BUNDLE``), without __pycache__ or numba cache files, ``requirements.txt`` (numpy, scipy, numba: the installed versions as
    lower bounds) and ``heli_fmu_bundle.json`` (content hash of the staged package, which
    names the per-user cache directory the FMU copies itself to, see
    helicopter_fmu_slave.py);
@@ -44,8 +45,12 @@ SCRIPT = Path(__file__).resolve().parent / "helicopter_fmu_slave.py"
 WORKER = Path(__file__).resolve().parent / "fmu_worker.py"
 MODEL_NAME = "Helicopter"
 REQUIREMENTS = ("numpy", "scipy", "numba")
-_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", "*.nbi", "*.nbc", "tests",
-                                 "results", "*.egg-info", ".*")
+#: what the FMU bundles of heli_fmu, relative to the package: the core and the slave's
+#: adapter (not the CLI, SSP, sweeps, handling qualities, studies or benchmark, nor the
+#: FMU tooling itself); the build checks that the slave imports from it alone
+BUNDLE = ("__init__.py", "extras.py", "model.py", "data", "physics", "output", "solvers",
+          "fmu/__init__.py", "fmu/interface.py", "fmu/slave.py")
+_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", "*.nbi", "*.nbc", ".*")
 
 
 class BuildError(RuntimeError):
@@ -75,7 +80,13 @@ def stage(dest: Path) -> dict:
     """Copy the package and write requirements.txt and heli_fmu_bundle.json into dest."""
     from .. import __version__
     pkg = dest / "heli_fmu"
-    shutil.copytree(PACKAGE_DIR, pkg, ignore=_IGNORE)
+    for rel in BUNDLE:
+        src, dst = PACKAGE_DIR / rel, pkg / rel
+        if src.is_dir():
+            shutil.copytree(src, dst, ignore=_IGNORE)
+        else:
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
     (dest / "requirements.txt").write_text(requirements_txt())
     info = {"hash": content_hash(pkg), "version": __version__,
             "python": f"{sys.version_info.major}.{sys.version_info.minor}"}

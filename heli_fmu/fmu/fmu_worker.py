@@ -8,7 +8,7 @@ what runs is the heli_fmu copy bundled in the FMU, not the installed one::
     python fmu_worker.py cosim CASE.json OUT.npz   # libcosimpy run (use the OSP variant)
 
 This file imports only the standard library, numpy, fmpy, libcosimpy and, by its path,
-heli_fmu/input_law.py (which imports nothing).
+heli_fmu/solvers/input_law.py (which imports nothing).
 
 A case is a JSON object: ``fmu`` (path), ``duration`` and ``comm_step`` (s),
 ``start_values`` (FMU variable name -> value, SI; enumerations as integers), ``steps``
@@ -36,10 +36,10 @@ STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
 def _load_input_law():
-    """heli_fmu/input_law.py by its path, under a private name: the worker never imports
+    """heli_fmu/solvers/input_law.py by its path, under a private name: the worker never imports
     heli_fmu, whose FMU-bundled copy must be the one the FMU runs."""
     path = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        "input_law.py")
+                        "solvers", "input_law.py")
     spec = importlib.util.spec_from_file_location("_heli_fmu_worker_input_law", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import conventions as C
-from ..input_law import step_offsets
+from ..physics import conventions as C
+from ..solvers.input_law import step_offsets
 from . import fmu_worker
 from . import interface as I
 
@@ -47,7 +47,7 @@ class Case:
     turn_rate: float = 0.0              # rad/s
     azimuth_step_deg: float = 0.5
     integrator: str = "rk4"
-    steps: tuple = ()                   # heli_fmu.simulate.Step objects (rad, s)
+    steps: tuple = ()                   # heli_fmu.solvers.simulate.Step objects (rad, s)
     duration: float = 2.0
     comm_step: float = 0.01
     extra_parameters: dict = field(default_factory=dict)   # more FMU start values (SI)
@@ -77,7 +77,7 @@ class Case:
 
 
 def _step(control: str, size_deg: float, time: float):
-    from ..simulate import Step
+    from ..solvers.simulate import Step
     return Step(control, math.radians(size_deg), time)
 
 
@@ -136,9 +136,9 @@ def run_fmu_fresh_process(fmu: str | Path, cases, timeout: float = 600.0) -> lis
 
 def run_native(case: Case):
     """The same case through the native model (SimulationResult)."""
-    from ..config import load_helicopter
+    from ..data.config import load_helicopter
     from ..model import HelicopterModel
-    from ..trim import FlightCondition
+    from ..solvers.trim import FlightCondition
     heli = load_helicopter(case.helicopter)
     if case.extra_parameters:
         heli = heli.replace({k: v for k, v in case.extra_parameters.items()
@@ -152,7 +152,7 @@ def run_native(case: Case):
 def as_simulation_result(case: Case, result: np.ndarray):
     """FMU result -> SimulationResult (same columns as ``heli-fmu simulate``: outputs
     and the absolute controls, trim plus the held offsets)."""
-    from ..simulate import SimulationResult
+    from ..solvers.simulate import SimulationResult
     t = np.asarray(result["time"], dtype=float)
     outputs = np.column_stack([result[n] for n in C.OUTPUT_NAMES])
     trim = np.array([result[f"trim_{c}"][0] for c in C.CONTROLS])

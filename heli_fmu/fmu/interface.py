@@ -6,7 +6,7 @@ post-processing (units, displayUnit, min/max, enumerations, start values), the v
 table of README.md and the SSP files.
 
 SI units and radians throughout; ``display_unit`` is what a tool shows (deg, deg/s).
-Helicopter parameters keep their dotted names from ``heli_fmu.config.PARAMETER_INFO``
+Helicopter parameters keep their dotted names from ``heli_fmu.data.config.PARAMETER_INFO``
 (``main_rotor.radius``, ``body.mass``) and start at the paper's values (Tables 1-2); at
 run time those the host does not set come from the file of the shipped helicopter the
 String parameter ``helicopter`` names (see ``HELICOPTER_RULE``).
@@ -18,9 +18,9 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .. import conventions as C
-from ..config import PARAMETER_INFO, helicopter_names, load_helicopter
-from ..inflow_registry import REGISTRY as INFLOW_REGISTRY
+from ..physics import conventions as C
+from ..data.config import PARAMETER_INFO, helicopter_names, load_helicopter
+from ..physics.inflow.registry import REGISTRY as INFLOW_REGISTRY
 
 INPUT, OUTPUT, PARAMETER, CALCULATED = "input", "output", "parameter", "calculatedParameter"
 REAL, INTEGER, BOOLEAN, ENUMERATION, STRING = "Real", "Integer", "Boolean", "Enumeration", \

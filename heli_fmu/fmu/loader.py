@@ -33,7 +33,7 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from ..atomic import rewrite_zip
+from ..output.atomic import rewrite_zip
 
 SOURCE = Path(__file__).resolve().parent / "loader" / "fmi2_loader.c"
 #: the FMI 2.0.1 standard headers the loader is compiled against (Modelica Association,

@@ -20,7 +20,7 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-from ..atomic import atomic_path
+from ..output.atomic import atomic_path
 from . import interface as I
 
 _ORDER = ["ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",

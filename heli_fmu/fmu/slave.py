@@ -49,12 +49,12 @@ from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from .. import __version__
-from .. import conventions as C
-from ..config import (ConfigError, helicopter_names, load_helicopter,
+from ..physics import conventions as C
+from ..data.config import (ConfigError, helicopter_names, load_helicopter,
                       unknown_helicopter_message)
 from ..model import HelicopterModel, ModelCache
-from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, SimulationDiverged
-from ..trim import FlightCondition, OperatingPoint, TrimError
+from ..solvers.simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, SimulationDiverged
+from ..solvers.trim import FlightCondition, OperatingPoint, TrimError
 from . import interface as I
 
 _PYTHONFMU_TYPE = {I.REAL: Real, I.INTEGER: Integer, I.ENUMERATION: Integer, I.BOOLEAN: Boolean,

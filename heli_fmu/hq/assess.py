@@ -43,9 +43,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import conventions as C
-from ..linearize import BASELINE_STATE
-from ..trim import FlightCondition
+from ..physics import conventions as C
+from ..solvers.linearize import BASELINE_STATE
+from ..solvers.trim import FlightCondition
 from .bandwidth import RATE, attitude_bandwidth, reference_frequency
 from .boundaries import NOT_ASSESSED, Boundaries, assess as assess_level, load_boundaries
 from .frequency import FrequencyResponse, response_function
@@ -184,8 +184,8 @@ def bare_airframe_estimates(rec, op, window: float, omega_range) -> dict:
 
 def nonlinear_heave(model, op, step: float, azimuth_step_deg: float, dt: float = 0.01):
     """HeaveFit of the non-linear h_dot (m/s, up) after a collective step of ``step`` rad."""
-    from ..inputs import Step
-    from ..rigid_body import earth_velocity
+    from ..solvers.inputs import Step
+    from ..physics.rigid_body import earth_velocity
     run = model.simulate(op, FIT_DURATION, azimuth_step_deg, "rk4",
                          inputs=[Step("theta_0", step, 0.0)], output_interval=dt)
     h_dot = np.array([-earth_velocity(*row)[2] for row in zip(

@@ -20,7 +20,7 @@ def hq_assessment_time(repeats: int = 3, inflow: str = "dynamic",
     """{"median_s", "runs_s", "parts_s" (the last run's sweeps, heave and quickness),
     "target_s", "inflow", "repeats"} of the hover assessment."""
     from ..model import HelicopterModel
-    from ..trim import FlightCondition
+    from ..solvers.trim import FlightCondition
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats!r}")
     model = HelicopterModel(inflow=inflow)

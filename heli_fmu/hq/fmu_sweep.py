@@ -24,7 +24,7 @@ import math
 import shutil
 from pathlib import Path
 
-from .. import conventions as C
+from ..physics import conventions as C
 from ..fmu import interface as I
 from .nonlinear_sweep import SweepRecord, run_sweep
 from .sweep import Chirp
@@ -35,7 +35,7 @@ def shipped_base(heli) -> str:
     replaced by heli's, is heli: what the FMU's ``helicopter`` parameter must name so
     that the data the FMU does not expose (fuselage tables, set angles, ...) are heli's
     too. ValueError if there is none."""
-    from ..config import helicopter_names, load_helicopter
+    from ..data.config import helicopter_names, load_helicopter
     for name in helicopter_names():
         if load_helicopter(name).replace(heli.parameters()) == heli:
             return name

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import conventions as C
+from ..physics import conventions as C
 
 
 @dataclass

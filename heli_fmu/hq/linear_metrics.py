@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .bandwidth import RATE, BandwidthResult, attitude_bandwidth, reference_frequency
 from .boundaries import assess, load_boundaries
 from .frequency import log_grid, response_function

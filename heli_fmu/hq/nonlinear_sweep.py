@@ -28,8 +28,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .. import conventions as C
-from ..rigid_body import earth_velocity
+from ..physics import conventions as C
+from ..physics.rigid_body import earth_velocity
 from .frequency import FrequencyResponse
 from .sweep import Chirp, spectral_response
 

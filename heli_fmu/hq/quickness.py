@@ -21,8 +21,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .. import conventions as C
-from ..inputs import Step
+from ..physics import conventions as C
+from ..solvers.inputs import Step
 
 QUICKNESS_AXES = {"roll": ("theta_1c", "p", "phi"), "pitch": ("theta_1s", "q", "theta")}
 

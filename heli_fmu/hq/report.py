@@ -24,7 +24,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from ..atomic import OutputError, atomic_path
+from ..output.atomic import OutputError, atomic_path
 
 FILES = ("hq.json", "hq.md", "bode.png", "bandwidth.png", "quickness.png")
 AXES = ("roll", "pitch", "yaw")

@@ -11,7 +11,7 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
-from ..atomic import atomic_path
+from ..output.atomic import atomic_path
 from ..fmu.interface import DEFAULT_HELICOPTER
 from ..fmu.model_description import xml_value
 from .sources import (CONTROL_INPUTS, HELICOPTER, SSPBuildError, _units_element,

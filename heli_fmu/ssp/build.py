@@ -4,7 +4,7 @@
     heli-fmu ssp-build --write-sources           # regenerate ssp/ (then commit it)
 
 The parts: sources.py writes the committed sources in ssp/ (from ``cases.CASES``,
-``heli_fmu.config`` and ``heli_fmu.fmu.interface``), control_inputs_build.py builds
+``heli_fmu.data.config`` and ``heli_fmu.fmu.interface``), control_inputs_build.py builds
 ControlInputs.fmu, archive.py packs and reads back the archives; this module runs them.
 
 Archive ``dist/<case>.ssp``: that SSD (stop time = the case's duration), the OSP-variant
@@ -24,7 +24,6 @@ tools) use the values written here.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from .archive import helicopter_fmu_for_ssp, pack, read_trims  # noqa: F401 (the build's API)
@@ -58,7 +57,3 @@ def build_ssp(dist_dir: Path, ssp_dir: Path, echo=_quiet) -> list[Path]:
          f"{heli.relative_to(dist_dir) if heli.is_relative_to(dist_dir) else heli})")
     return [control, *archives]
 
-
-if __name__ == "__main__":
-    from heli_fmu.cli import main     # the arguments are parsed there (heli-fmu ssp-build)
-    sys.exit(main(["ssp-build", *sys.argv[1:]]))

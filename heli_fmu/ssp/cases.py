@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import conventions as C
+from ..physics import conventions as C
 from ..fmu.harness import Case as RunCase
-from ..inputs import Step
+from ..solvers.inputs import Step
 from ..studies import (AZIMUTH_STEP_DEG, COMPARED_INFLOWS, CYCLIC_MUS, DURATION, STEP_DEG,
                        STEP_TIME, TABLE4_MU, TURN_MU, TURN_RATE_DEG_S, TURN_STEP_DEG)
 from .control_inputs_interface import INPUT_KINDS  # ControlInputs input_kind values

@@ -9,8 +9,8 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from .. import conventions as C
-from ..atomic import rewrite_zip
+from ..physics import conventions as C
+from ..output.atomic import rewrite_zip
 from ..fmu import loader
 from .sources import CONTROL_INPUTS, STEP_SIZE, SSPBuildError
 
@@ -18,19 +18,27 @@ SCRIPT = Path(__file__).resolve().parent / "control_inputs_fmu.py"
 BUNDLE_NAME = "control_inputs_lib"     # private package name of the bundled input shapes
 
 
+#: the modules of heli_fmu that ControlInputs.fmu bundles, in their own layout (their
+#: relative imports stay as they are); they import nothing else of heli_fmu
+BUNDLED = ("physics/conventions.py", "physics/inflow/registry.py", "solvers/input_law.py",
+           "solvers/inputs.py", "ssp/control_inputs_interface.py")
+
+
 def _stage_bundle(dest: Path) -> Path:
-    """resources/control_inputs_lib/: heli_fmu's conventions.py, inputs.py (with its
-    input_law.py) and the
-    ControlInputs variable list under a private package name, so this FMU never provides
-    (or shadows) the ``heli_fmu`` package the Helicopter FMU imports in the same process."""
-    from .. import conventions, input_law, inputs
-    from . import control_inputs_interface
+    """resources/control_inputs_lib/: heli_fmu's conventions (with the inflow registry it
+    reads), inputs (with input_law) and the ControlInputs variable list under a private
+    package name, so this FMU never provides (or shadows) the ``heli_fmu`` package the
+    Helicopter FMU imports in the same process."""
+    root = Path(__file__).resolve().parents[1]
     pkg = dest / BUNDLE_NAME
-    pkg.mkdir(parents=True)
-    (pkg / "__init__.py").write_text('"""heli_fmu.conventions and heli_fmu.inputs, copied by '
-                                     'heli_fmu.ssp.build for ControlInputs.fmu."""\n')
-    for mod in (conventions, input_law, inputs, control_inputs_interface):
-        shutil.copyfile(mod.__file__, pkg / Path(mod.__file__).name)
+    for rel in BUNDLED:
+        (pkg / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(root / rel, pkg / rel)
+    for folder in [pkg, *(p for p in pkg.rglob("*") if p.is_dir())]:
+        init = folder / "__init__.py"
+        if not init.exists():
+            init.write_text(f'"""{BUNDLE_NAME}: modules of heli_fmu copied for '
+                            'ControlInputs.fmu (heli_fmu/ssp/control_inputs_build.py)."""\n')
     return pkg
 
 

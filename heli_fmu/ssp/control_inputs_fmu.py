@@ -2,7 +2,7 @@
 
 Four outputs ``theta_0 theta_1c theta_1s theta_tr`` (rad): the trim values
 ``trim_theta_0 .. trim_theta_tr`` plus, in one control, a step, a doublet or a 3-2-1-1
-of the shapes in ``heli_fmu.inputs`` (the same objects the native simulator uses).
+of the shapes in ``heli_fmu.solvers.inputs`` (the same objects the native simulator uses).
 
 Parameters:
     trim_theta_0, trim_theta_1c, trim_theta_1s, trim_theta_tr  rad, held values
@@ -19,7 +19,7 @@ communication point t is the law at t, and a connected FMU that steps from t hol
 value over [t, t + h), exactly like a native run with the input applied at its time.
 
 A bad parameter raises in ``exit_initialization_mode`` (fmi2Fatal; the reason is in the
-log). The script needs only ``heli_fmu.conventions`` and ``heli_fmu.inputs`` (no numba).
+log). The script needs only ``heli_fmu.physics.conventions`` and ``heli_fmu.solvers.inputs`` (no numba).
 The build bundles those two files and control_inputs_interface.py (the variable list)
 into ``resources/control_inputs_lib/`` (a private
 package name: a bundled ``heli_fmu`` would be the one the Helicopter FMU imports when this
@@ -33,12 +33,18 @@ import math
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 
 try:    # the FMU: its bundled copy, under a private name (never shadows heli_fmu)
-    from control_inputs_lib import conventions as C
-    from control_inputs_lib.control_inputs_interface import INPUT_KINDS, variables
-    from control_inputs_lib.inputs import Doublet, Multistep3211, Step
-except ImportError:     # the build (pythonfmu imports this script) or the source tree
-    from heli_fmu import conventions as C
-    from heli_fmu.inputs import Doublet, Multistep3211, Step
+    import control_inputs_lib
+except ModuleNotFoundError as exc:
+    if exc.name != "control_inputs_lib":
+        raise
+    control_inputs_lib = None
+if control_inputs_lib is not None:    # a bundle that does not import is an error, not a
+    from control_inputs_lib.physics import conventions as C      # fall-back to heli_fmu
+    from control_inputs_lib.solvers.inputs import Doublet, Multistep3211, Step
+    from control_inputs_lib.ssp.control_inputs_interface import INPUT_KINDS, variables
+else:                   # the build (pythonfmu imports this script) or the source tree
+    from heli_fmu.physics import conventions as C
+    from heli_fmu.solvers.inputs import Doublet, Multistep3211, Step
     from heli_fmu.ssp.control_inputs_interface import INPUT_KINDS, variables
 
 

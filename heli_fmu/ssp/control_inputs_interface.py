@@ -12,7 +12,7 @@ INPUT_KINDS = ("none", "step", "doublet", "3211")   # index = input_kind
 def variables(controls) -> list[dict]:
     """One dict per variable: name, causality (output or parameter), type (Real or
     Integer), unit (SI, or absent), min and max where bounded, description. ``controls``
-    are the control names in order (heli_fmu.conventions.CONTROLS)."""
+    are the control names in order (heli_fmu.physics.conventions.CONTROLS)."""
     v = [dict(name=n, causality="output", type="Real", unit="rad",
               description=f"{n}: trim_{n} plus the input if it is the input's control")
          for n in controls]

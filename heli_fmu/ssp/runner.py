@@ -8,7 +8,7 @@
    relative and inside the archive, size-capped), every component's FMU and parameter
    file exist, every parameter has a name and a finite value, is a parameter (or input)
    of that FMU with the right type, within the FMU's declared min and max, and the
-   Helicopter's parameters pass its own checks (heli_fmu.config, the flight condition);
+   Helicopter's parameters pass its own checks (heli_fmu.data.config, the flight condition);
    every connection names both ends, which exist; no variable libcosim would ignore (FMI
    Enumeration) is set. A problem raises ``SSPError`` with one clear line: libcosim itself
    only logs a warning for an unknown parameter name and ignores it, and aborts the
@@ -44,7 +44,7 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-from .. import atomic
+from ..output import atomic
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -232,11 +232,11 @@ def _check_range(comp: Component, name: str, value, where: str) -> None:
 
 
 def _check_helicopter(comp: Component, where: str) -> None:
-    """The Helicopter slave's own checks at initialisation (heli_fmu.config's ranges and
+    """The Helicopter slave's own checks at initialisation (heli_fmu.data.config's ranges and
     relations, the flight condition), applied to the parameters the SSP sets."""
-    from ..config import ConfigError, load_helicopter
+    from ..data.config import ConfigError, load_helicopter
     from ..fmu import interface as I
-    from ..trim import FlightCondition
+    from ..solvers.trim import FlightCondition
     if not all(n in comp.variables for n in (*I.HELICOPTER_PARAMETERS, "mu", "turn_rate")):
         return
     values = {k: v for k, v in comp.parameters.items() if k in I.HELICOPTER_PARAMETERS}
@@ -256,7 +256,7 @@ def _check_helicopter(comp: Component, where: str) -> None:
 def _shipped(name) -> str:
     """A shipped helicopter's name (the FMU's ``helicopter`` parameter); ConfigError
     listing the valid names."""
-    from ..config import ConfigError, helicopter_names, unknown_helicopter_message
+    from ..data.config import ConfigError, helicopter_names, unknown_helicopter_message
     if name not in helicopter_names():
         raise ConfigError(unknown_helicopter_message(name))
     return name
@@ -267,7 +267,7 @@ def choose_helicopter(system: System, name: str, where: str) -> None:
     helicopter parameter are set to that helicopter's (its parameter set, as
     ssp/helicopters/<name>.ssv), over what the bindings say; the case's flight condition,
     integration and inputs stay."""
-    from ..config import ConfigError
+    from ..data.config import ConfigError
     from .sources import HELICOPTER, helicopter_values
     try:
         values = helicopter_values(_shipped(name))
@@ -656,7 +656,7 @@ def run(path: str | os.PathLike, step_size: float | None = None,
     """Check, trim (pass 1) and simulate (pass 2) an SSP; the rows start at t = 0.
     ``helicopter``: fly that shipped helicopter instead of the archive's (see
     choose_helicopter)."""
-    from ..simulate import check_run_size
+    from ..solvers.simulate import check_run_size
     with tempfile.TemporaryDirectory(prefix="heli_fmu_ssp_") as tmp:
         tmp = Path(tmp)
         (tmp / "archive").mkdir()
@@ -687,7 +687,7 @@ def run(path: str | os.PathLike, step_size: float | None = None,
 
 
 def write_csv(result: RunResult, path: str | os.PathLike) -> None:
-    """Atomic CSV (heli_fmu.atomic.open_output): header names, repr floats."""
+    """Atomic CSV (heli_fmu.output.atomic.open_output): header names, repr floats."""
     atomic.write_csv(path, result.columns, result.rows)
 
 

@@ -1,5 +1,5 @@
 """The SSP sources in ssp/ (committed, generated from ``cases.CASES``,
-``heli_fmu.config`` and ``heli_fmu.fmu.interface``; no number typed by hand):
+``heli_fmu.data.config`` and ``heli_fmu.fmu.interface``; no number typed by hand):
 
 * ``SystemStructure.ssd``: ControlInputs -> Helicopter (four control connections),
   every connector with its type and unit, unit definitions, the default experiment with
@@ -19,7 +19,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from .. import conventions as C
+from ..physics import conventions as C
 from ..fmu.model_description import UNITS, xml_value
 from ..fmu.model_description import xml_document as xml_bytes  # archive.py's name for it
 from .control_inputs_interface import variables as _control_inputs_variables
@@ -173,7 +173,7 @@ def _all_units() -> dict:
 def helicopter_values(name: str) -> dict:
     """The Helicopter FMU's parameters for a shipped helicopter: ``helicopter`` = name and
     every dotted helicopter parameter at the file's value (SI, typed as the FMU's)."""
-    from ..config import PARAMETER_INFO, load_helicopter
+    from ..data.config import PARAMETER_INFO, load_helicopter
     values: dict = {"helicopter": name}
     for key, value in load_helicopter(name).parameters().items():
         values[key] = int(value) if PARAMETER_INFO[key]["type"] in ("int", int) else float(value)
@@ -182,7 +182,7 @@ def helicopter_values(name: str) -> dict:
 
 def helicopter_configuration(name: str = "paper") -> ET.Element:
     """A shipped helicopter as a parameter set (helicopter_values), named <name>_helicopter."""
-    from ..config import load_helicopter
+    from ..data.config import load_helicopter
     prefix = HELICOPTER + "."
     units = {k[len(prefix):]: u for k, u in _all_units().items() if k.startswith(prefix)}
     return parameter_set(f"{name}_helicopter", helicopter_values(name), units,
@@ -198,14 +198,14 @@ def case_parameters(case) -> ET.Element:
 
 
 def write_sources(ssp_dir: Path) -> list[Path]:
-    """(Re)write the SSP sources in ssp_dir from cases.CASES, heli_fmu.config and heli_fmu.fmu.interface."""
+    """(Re)write the SSP sources in ssp_dir from cases.CASES, heli_fmu.data.config and heli_fmu.fmu.interface."""
     from .cases import CASES
     durations = {c.duration for c in CASES}
     written = []
     ssp_dir = Path(ssp_dir)
     _write_xml(system_structure(max(durations)), ssp_dir / "SystemStructure.ssd")
     written.append(ssp_dir / "SystemStructure.ssd")
-    from ..config import helicopter_names
+    from ..data.config import helicopter_names
     for old in (ssp_dir / "helicopters").glob("*.ssv"):
         old.unlink()
     for name in helicopter_names():

@@ -4,7 +4,7 @@ turns at mu = 0.2 (Figures 13-14)."""
 
 from __future__ import annotations
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .report import Curve, body_panels, grouped_panels, plot_panels
 from .runner import Context, final_values, step_run, trim
 from .settings import (COMPARED_INFLOWS, CYCLIC_MUS, STEP_DEG, TURN_MU, TURN_RATE_DEG_S,

@@ -19,7 +19,7 @@ CONDITIONS = ((0.0, "hover"), (0.1, "mu = 0.1"))
 def study_handling_qualities(ctx: Context, paper: dict) -> dict:
     """hq_inflow_models.md / .csv: one column per inflow model and flight condition."""
     from ..hq.assess import Settings, reproduce_columns
-    from ..linearize_rotor import linearize_rotor_states
+    from ..solvers.linearize_rotor import linearize_rotor_states
     settings = Settings(**QUICK) if ctx.settings.quick else Settings()
     conditions = CONDITIONS[:1] if ctx.settings.quick else CONDITIONS
     table = reproduce_columns(ctx.model, conditions=conditions, settings=settings,

@@ -3,7 +3,7 @@ models."""
 
 from __future__ import annotations
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .report import Curve, body_panels, plot_panels
 from .runner import INFLOW_STATES, Context, final_values, step_run, trim
 from .settings import STEP_DEG, TABLE4_MU

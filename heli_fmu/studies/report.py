@@ -1,5 +1,5 @@
 """The report writer of the studies: markdown tables, CSV files, figures and the summary,
-each written whole or not at all (``heli_fmu.atomic``) into the output directory.
+each written whole or not at all (``heli_fmu.output.atomic``) into the output directory.
 
 Every writer takes ``out`` (a ``Context``-like object with ``out``, the directory, and
 ``written(name)``, which records the file for the summary). Angles and rates are shown
@@ -18,8 +18,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .. import conventions as C
-from ..atomic import atomic_path, open_output
+from ..physics import conventions as C
+from ..output.atomic import atomic_path, open_output
 
 SUMMARY = "summary.json"
 DEG_UNITS = {"rad": "deg", "rad/s": "deg/s"}

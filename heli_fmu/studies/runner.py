@@ -14,11 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import conventions as C
+from ..physics import conventions as C
 from ..model import HelicopterModel
-from ..simulate import SimulationDiverged, Step, time_step
-from ..linearize import LinearisationError
-from ..trim import FlightCondition, TrimError
+from ..solvers.simulate import SimulationDiverged, Step, time_step
+from ..solvers.linearize import LinearisationError
+from ..solvers.trim import FlightCondition, TrimError
 from .report import display
 from .settings import AZIMUTH_STEP_DEG, OUTPUT_AZIMUTH_DEG, STEP_TIME, Settings
 

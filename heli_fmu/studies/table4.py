@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .report import markdown_table, signed, write_csv, write_text
 from .runner import Context, trim
 

@@ -3,7 +3,7 @@ dynamic inflow, for each azimuth step with Euler and RK4."""
 
 from __future__ import annotations
 
-from .. import conventions as C
+from ..physics import conventions as C
 from .report import Curve, body_panels, grouped_panels, plot_panels
 from .runner import INFLOW_STATES, Context, max_difference, step_run, trim
 from .settings import STEP_DEG, STEP_TIME

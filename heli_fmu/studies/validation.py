@@ -41,11 +41,11 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .. import conventions as C
-from ..conventions import KNOT
-from ..config import load_helicopter
+from ..physics import conventions as C
+from ..physics.conventions import KNOT
+from ..data.config import load_helicopter
 from ..model import HelicopterModel
-from ..trim import FlightCondition, TrimError
+from ..solvers.trim import FlightCondition, TrimError
 from .report import (
     LINE_STYLES,
     markdown_table,

@@ -46,10 +46,10 @@ from typing import Any
 
 import numpy as np
 
-from .. import conventions as C
-from ..conventions import KNOT
-from ..config import PARAMETER_INFO, ConfigError, Helicopter, load_helicopter
-from ..trim import FlightCondition
+from ..physics import conventions as C
+from ..physics.conventions import KNOT
+from ..data.config import PARAMETER_INFO, ConfigError, Helicopter, load_helicopter
+from ..solvers.trim import FlightCondition
 
 FOOT = 0.3048                     # m
 #: ISA troposphere (ICAO Doc 7488): sea-level density, lapse rate, exponent g/(R L) - 1
@@ -408,7 +408,7 @@ def _step_response(raw) -> dict:
 
 def _azimuth_step(value, where: str = "") -> float:
     """simulate.check_azimuth_step, as a SpecError naming the key."""
-    from ..simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, check_azimuth_step
+    from ..solvers.simulate import MAX_AZIMUTH_STEP_DEG, MIN_AZIMUTH_STEP_DEG, check_azimuth_step
     try:
         return check_azimuth_step(value)
     except ValueError:

@@ -14,8 +14,8 @@ import time
 
 import numpy as np
 
-from .. import conventions as C
-from ..config import ConfigError, Helicopter
+from ..physics import conventions as C
+from ..data.config import ConfigError, Helicopter
 from .variables import DIVERGED, ERROR, NO_TRIM, OK
 
 _MODELS = None                   # a ModelCache(16) per worker process, made at first use
@@ -38,7 +38,7 @@ def model_for(helicopter: Helicopter, parameters: dict, inflow: str):
 
 def operating_point(seed: dict, inflow: str):
     """An OperatingPoint to start a trim from, out of a neighbour's stored trim."""
-    from ..trim import FlightCondition, OperatingPoint
+    from ..solvers.trim import FlightCondition, OperatingPoint
     x0 = np.asarray(seed["x0"], dtype=float)
     return OperatingPoint(FlightCondition(), inflow, np.asarray(seed["controls"], dtype=float),
                           float(seed["theta"]), float(seed["phi"]), x0, 0.0, 0)
@@ -60,8 +60,8 @@ def run_point(task: dict) -> dict:
     try:
         _compute(task, out)
     except Exception as exc:  # noqa: BLE001 - a failing point is a result
-        from ..simulate import SimulationDiverged
-        from ..trim import TrimError
+        from ..solvers.simulate import SimulationDiverged
+        from ..solvers.trim import TrimError
         if isinstance(exc, TrimError):
             out["status"] = NO_TRIM
         elif isinstance(exc, SimulationDiverged):
@@ -76,8 +76,8 @@ def run_point(task: dict) -> dict:
 
 
 def _compute(task: dict, out: dict) -> None:
-    from ..simulate import Step
-    from ..trim import FlightCondition, TrimError
+    from ..solvers.simulate import Step
+    from ..solvers.trim import FlightCondition, TrimError
     comp = task["compute"]
     model = model_for(task["helicopter"], task["parameters"], task["inflow"])
     cond = FlightCondition(mu=task["mu"], turn_rate=task["turn_rate"])
@@ -125,8 +125,8 @@ def _compute(task: dict, out: dict) -> None:
 
 def warm(inflows=("drees",)) -> None:
     """Load the compiled kernels in this worker (one hover trim per inflow model)."""
-    from ..config import load_helicopter
-    from ..trim import FlightCondition
+    from ..data.config import load_helicopter
+    from ..solvers.trim import FlightCondition
     heli = load_helicopter()
     for inflow in inflows:
         model_for(heli, {}, inflow).trim(FlightCondition())

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import conventions as C
+from ..physics import conventions as C
 from ..fmu import interface as I
 from .spec import FMUSpec, SweepSpec, axis_info, step_times
 

@@ -4,16 +4,16 @@ import signal
 
 import pytest
 
-from heli_fmu.atomic import OutputError
+from heli_fmu.output.atomic import OutputError
 from heli_fmu.cli import CLIError, Terminated
 from heli_fmu.cli.errors import run_command
-from heli_fmu.config import ConfigError
+from heli_fmu.data.config import ConfigError
 from heli_fmu.fmu.build import BuildError
 from heli_fmu.fmu.harness import FMURunError
-from heli_fmu.simulate import SimulationDiverged
+from heli_fmu.solvers.simulate import SimulationDiverged
 from heli_fmu.ssp.ecos import EcosUnavailable
 from heli_fmu.ssp.runner import SSPError, SSPRunError
-from heli_fmu.trim import TrimError
+from heli_fmu.solvers.trim import TrimError
 
 CASES = [(CLIError, 2), (ConfigError, 2), (OutputError, 2), (OSError, 2), (SSPError, 2),
          (EcosUnavailable, 2), (TrimError, 1), (SimulationDiverged, 1), (FMURunError, 1),
@@ -33,8 +33,8 @@ def test_error_is_one_line_and_its_status(capsys, cls, status):
 
 
 def test_linearisation_error_is_a_model_failure(capsys):
-    """heli_fmu.linearize.LinearisationError is a model failure (status 1)."""
-    from heli_fmu.linearize import LinearisationError
+    """heli_fmu.solvers.linearize.LinearisationError is a model failure (status 1)."""
+    from heli_fmu.solvers.linearize import LinearisationError
     assert run_command(raising(LinearisationError("singular")), None) == 1
     assert capsys.readouterr().err == "heli-fmu: error: singular\n"
 

@@ -204,7 +204,7 @@ def test_linearize_tiny_perturbation_is_refused(capsys):
 
 
 def test_linearize_smallest_allowed_perturbation_is_not_zero(capsys):
-    from heli_fmu.linearize import MIN_PERTURBATION_SCALE
+    from heli_fmu.solvers.linearize import MIN_PERTURBATION_SCALE
     import json
     code, out, err = run_cli(capsys, "linearize", "--inflow", "drees", "--perturbation-scale",
                              MIN_PERTURBATION_SCALE, "--json")
@@ -331,7 +331,7 @@ def test_absurd_helicopter_values_are_rejected(capsys, tmp_path, section, key, v
 
 
 def test_paper_helicopter_is_plausible(capsys, tmp_path):
-    from heli_fmu.config import load_helicopter
+    from heli_fmu.data.config import load_helicopter
     load_helicopter()
     f = tmp_path / "h.toml"
     f.write_text(PAPER)

@@ -7,7 +7,7 @@ from importlib import resources
 import pytest
 
 from cli_helpers import run_cli
-from heli_fmu.config import load_helicopter
+from heli_fmu.data.config import load_helicopter
 
 KNOT = 1852.0 / 3600.0          # m/s, the international knot
 

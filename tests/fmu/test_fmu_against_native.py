@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from fmu_helpers import Slave
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.fmu import harness
 from heli_fmu.fmu import interface as I
 

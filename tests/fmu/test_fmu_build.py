@@ -7,8 +7,8 @@ import zipfile
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from heli_fmu import conventions as C
-from heli_fmu.config import PARAMETER_INFO
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import PARAMETER_INFO
 from heli_fmu.fmu import interface as I
 
 

@@ -4,7 +4,7 @@ import csv
 import subprocess
 import sys
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.fmu import harness
 
 

@@ -9,12 +9,12 @@ import pytest
 from fmpy import read_model_description
 from fmu_helpers import Slave
 
-from heli_fmu import conventions as C
-from heli_fmu.config import helicopter_names, load_helicopter
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import helicopter_names, load_helicopter
 from heli_fmu.fmu import harness
 from heli_fmu.fmu import interface as I
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 FATAL = 4
 TRIM = tuple(f"trim_{c}" for c in C.CONTROLS)

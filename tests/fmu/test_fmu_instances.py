@@ -5,7 +5,7 @@ import math
 import numpy as np
 from fmu_helpers import Slave
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 
 
 def run(s, n=60, size=1.0):

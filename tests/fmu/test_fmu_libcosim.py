@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.fmu import fmu_worker, harness
 
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 from fmu_helpers import Slave
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 
 N0, N1 = 50, 100
 

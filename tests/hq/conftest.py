@@ -3,7 +3,7 @@
 import pytest
 
 from heli_fmu.hq.assess import assess
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 from .hq_settings import INFLOW, TINY
 

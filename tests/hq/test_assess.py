@@ -9,7 +9,7 @@ from .hq_settings import INFLOW, TINY
 
 from heli_fmu.hq.assess import assess, reproduce_columns, stderr_progress
 from heli_fmu.hq.boundaries import NOT_ASSESSED, OUTSIDE
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 GROUPS = ("roll", "pitch", "yaw")
 

@@ -12,7 +12,7 @@ from heli_fmu.hq.assess import assess
 from heli_fmu.hq.fmu_sweep import run_fmu_sweep
 from heli_fmu.hq.nonlinear_sweep import run_sweep, stabilising_gain
 from heli_fmu.hq.sweep import Chirp
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 from .hq_settings import INFLOW, TINY
 

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.hq.boundaries import NOT_ASSESSED, load_boundaries
 from heli_fmu.hq.frequency import linear_frequency_response, log_grid
 from heli_fmu.hq.linear_metrics import AXES, linear_heave, linear_summary

@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from heli_fmu.atomic import OutputError
+from heli_fmu.output.atomic import OutputError
 from heli_fmu.hq import report
 
 

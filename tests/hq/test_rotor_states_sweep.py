@@ -25,7 +25,7 @@ import pytest
 from heli_fmu.hq.nonlinear_sweep import (run_sweep, sampled_closed_loop_response,
                                          stabilising_gain, sweep_response)
 from heli_fmu.hq.sweep import Chirp
-from heli_fmu.linearize_rotor import linearize_rotor_states
+from heli_fmu.solvers.linearize_rotor import linearize_rotor_states
 
 CHIRP = Chirp(amplitude=math.radians(0.5), omega_min=0.3, omega_max=20.0, duration=120.0,
               fade=3.0, start=0.5)

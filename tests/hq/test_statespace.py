@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.rigid_body import attitude_rates, earth_velocity
+from heli_fmu.physics import conventions as C
+from heli_fmu.physics.rigid_body import attitude_rates, earth_velocity
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ import math
 
 from heli_fmu import bench
 from heli_fmu.cli import main
-from heli_fmu.simulate import COLUMNS
+from heli_fmu.solvers.simulate import COLUMNS
 
 
 def test_bench_quick_native(tmp_path):

@@ -17,11 +17,11 @@ from pathlib import Path
 
 import pytest
 
-from heli_fmu.config import load_helicopter
+from heli_fmu.data.config import load_helicopter
 from heli_fmu.model import HelicopterModel
 from heli_fmu.studies import validation as V
 from heli_fmu.studies.report import generated_block
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 SPEEDS_KT = tuple(range(0, 111, 10))   # the study's grid up to the last published point
 DOC = Path(__file__).resolve().parents[2] / "docs" / "validation.md"

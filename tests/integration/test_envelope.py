@@ -31,10 +31,10 @@ import functools
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import TOLERANCE, trim_envelope
+from heli_fmu.solvers.trim import TOLERANCE, trim_envelope
 
 KNOT = 1852.0 / 3600.0
 TOP_KT = {"bo105": 140, "lynx": 170}

@@ -40,7 +40,7 @@ def test_trimmed_state_is_level_flight_at_the_airspeed_and_turn_rate(get_trim, g
                                                                      inflow, mu, turn_deg_s):
     """The trim's body state, turned to earth axes by eq. (8)'s Euler angles: no vertical
     speed, horizontal speed mu Omega R, heading rate the turn rate. Round-off (1e-9)."""
-    from heli_fmu.rigid_body import attitude_rates, earth_velocity
+    from heli_fmu.physics.rigid_body import attitude_rates, earth_velocity
     op = get_trim(inflow, mu, math.radians(turn_deg_s))
     p = get_model(inflow).params
     u, v, w, pp, q, r, theta, phi = op.x0[:8]

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from heli_fmu.config import load_helicopter
+from heli_fmu.data.config import load_helicopter
 
 
 @pytest.mark.parametrize("inflow", ["uniform", "dynamic", "updated_drees"])
@@ -42,7 +42,7 @@ def test_hover_collective_matches_blade_element_momentum_theory(get_trim):
 
 def test_untrimmable_condition_names_the_residual():
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.trim import TrimError
+    from heli_fmu.solvers.trim import TrimError
     heavy = load_helicopter().replace({"body.mass": 60000.0})
     with pytest.raises(TrimError, match=r"largest residual \w+_dot = "):
         HelicopterModel(heavy, inflow="drees").trim()
@@ -55,7 +55,7 @@ def test_clockwise_rotor_trims_as_the_mirror_image(inflow, mu):
     x-z plane: the same controls (azimuth runs with the rotation) and pitch attitude,
     the opposite bank."""
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.trim import FlightCondition
+    from heli_fmu.solvers.trim import FlightCondition
     h = load_helicopter()
     ccw = HelicopterModel(h, inflow).trim(FlightCondition(mu))
     cw = HelicopterModel(h.replace({"main_rotor.rotation": -1}), inflow).trim(FlightCondition(mu))

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu.config import load_helicopter
-from heli_fmu.linearize import BASELINE_CONTROL
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.solvers.linearize import BASELINE_CONTROL
 from tests.unit.test_airframe import _tail_rotor_bemt   # the quadrature BEMT, one copy
 
 SCALE = 0.1

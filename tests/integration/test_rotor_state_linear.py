@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.linearize import LinearModel
-from heli_fmu.linearize_rotor import linearize_rotor_states, rotor_state_names
+from heli_fmu.physics import conventions as C
+from heli_fmu.solvers.linearize import LinearModel
+from heli_fmu.solvers.linearize_rotor import linearize_rotor_states, rotor_state_names
 
 #: Low-frequency modes (|lambda| below 1.5 rad/s: phugoid, heave and yaw subsidences, the
 #: slow lateral oscillation) of the two models agree within 0.04 rad/s. Measured: 0.023

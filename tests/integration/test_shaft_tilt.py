@@ -5,9 +5,9 @@ import math
 
 import pytest
 
-from heli_fmu.config import load_helicopter
+from heli_fmu.data.config import load_helicopter
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 
 @pytest.mark.parametrize("tilt_deg", [3.0, -2.0])

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu.simulate import Step
+from heli_fmu.solvers.simulate import Step
 
 BODY = ["u", "v", "w", "p", "q", "r", "theta", "phi"]
 
@@ -102,7 +102,7 @@ def test_reading_outputs_never_changes_the_run(get_model, get_trim, inflow, inte
     next step's first stage while the state and the controls stay as they are: a run that
     reads the outputs after every interval, through control changes and a state restored,
     must end on the very bits of one that never reads them, and of march's run."""
-    from heli_fmu.simulate import Simulator, iter_chunks
+    from heli_fmu.solvers.simulate import Simulator, iter_chunks
     op = get_trim(inflow, 0.1, 0.0)
     new = op.controls + np.radians([0.5, 0.2, -0.3, 0.4])
 

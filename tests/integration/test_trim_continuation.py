@@ -14,10 +14,10 @@ import functools
 import numpy as np
 import pytest
 
-from heli_fmu.config import load_helicopter
-from heli_fmu.kernel_params import with_values
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.kernel_params import with_values
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import (
+from heli_fmu.solvers.trim import (
     TOLERANCE,
     FlightCondition,
     TrimDiverged,

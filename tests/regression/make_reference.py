@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.model import HelicopterModel
-from heli_fmu.simulate import Step
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.simulate import Step
+from heli_fmu.solvers.trim import FlightCondition
 
 DATA = Path(__file__).with_name("data") / "reference_net.npz"
 

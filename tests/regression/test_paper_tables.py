@@ -20,9 +20,9 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.linearize_rotor import mbc_derivatives
-from heli_fmu.rotor.mbc import to_mbc
+from heli_fmu.physics import conventions as C
+from heli_fmu.solvers.linearize_rotor import mbc_derivatives
+from heli_fmu.physics.rotor.mbc import to_mbc
 
 PAPER = tomllib.loads(resources.files("heli_fmu").joinpath("data/paper_results.toml")
                       .read_text())

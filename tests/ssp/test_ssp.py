@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.inputs import Doublet, Multistep3211, Step
+from heli_fmu.physics import conventions as C
+from heli_fmu.solvers.inputs import Doublet, Multistep3211, Step
 from heli_fmu.ssp import build, sources
 from heli_fmu.ssp.cases import CASES, case
 
@@ -91,7 +91,7 @@ def test_archive_holds_the_helicopters_trim(ssp_dist):
     """The trim written into ControlInputs.ssv is the Helicopter FMU's calculated trim
     (read at build time), equal to the native trim of the same case."""
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.trim import FlightCondition
+    from heli_fmu.solvers.trim import FlightCondition
     import xml.etree.ElementTree as ET
     for name in ("fig04_hover_collective", "fig14_right_turn_recovery_updated_drees"):
         c = case(name)

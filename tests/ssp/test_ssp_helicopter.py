@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from heli_fmu.config import PARAMETER_INFO, helicopter_names, load_helicopter
+from heli_fmu.data.config import PARAMETER_INFO, helicopter_names, load_helicopter
 from heli_fmu.ssp.cases import case
 
 from .conftest import REPO, heli_fmu_cli
@@ -109,7 +109,7 @@ def test_ecos_applies_a_binding_that_names_the_helicopter(ssp_dist, tmp_path):
     import shutil
 
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.trim import FlightCondition
+    from heli_fmu.solvers.trim import FlightCondition
     folder = _bo105_by_name_only(ssp_dist, tmp_path / "named")
     archive = shutil.make_archive(str(tmp_path / "named_bo105"), "zip", folder)
     ssp = Path(archive).with_suffix(".ssp")

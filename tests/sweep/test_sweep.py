@@ -16,15 +16,15 @@ import warnings
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.cli import main
-from heli_fmu.config import load_helicopter
+from heli_fmu.data.config import load_helicopter
 from heli_fmu.model import HelicopterModel
 from heli_fmu.sweep import engine
 from heli_fmu.sweep.spec import load_fmu_spec, load_spec
 from heli_fmu.sweep.store import open_results
 from heli_fmu.sweep.variables import NO_TRIM, OK
-from heli_fmu.trim import TOLERANCE, FlightCondition
+from heli_fmu.solvers.trim import TOLERANCE, FlightCondition
 
 from .conftest import ROOT, run_cli
 
@@ -229,7 +229,7 @@ def test_failing_point_is_recorded_and_not_fatal(client, write_spec, tmp_path):
 
 
 def test_step_response_equals_native_simulation(client, write_spec, tmp_path):
-    from heli_fmu.simulate import Step
+    from heli_fmu.solvers.simulate import Step
     _, ds = _run(client, write_spec, tmp_path, """
         inflow = "dynamic"
         [axes]
@@ -258,7 +258,7 @@ def test_step_response_equals_native_simulation(client, write_spec, tmp_path):
 
 def test_fmu_sweep_equals_direct_fmu_runs(client, fmu, write_spec, tmp_path):
     from heli_fmu.fmu.harness import Case, run_fmu
-    from heli_fmu.simulate import Step
+    from heli_fmu.solvers.simulate import Step
     spec = load_fmu_spec(write_spec("""
         inflow = ["dynamic", "drees"]
         samples = 2

@@ -17,12 +17,12 @@ import pytest
 import scipy.integrate
 import scipy.optimize
 
-from heli_fmu import conventions as C
-from heli_fmu.airframe import fuselage_force, stabiliser_loads
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.kernel_params import kernel_params, with_values
-from heli_fmu.rotor.tail_rotor import tail_rotor_thrust
+from heli_fmu.physics import conventions as C
+from heli_fmu.physics.airframe import fuselage_force, stabiliser_loads
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives, work_arrays
+from heli_fmu.physics.kernel_params import kernel_params, with_values
+from heli_fmu.physics.rotor.tail_rotor import tail_rotor_thrust
 
 HELI = load_helicopter()
 P = kernel_params(HELI, C.UNIFORM)

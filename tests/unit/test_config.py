@@ -7,8 +7,8 @@ import tomllib
 import numpy as np
 import pytest
 
-from heli_fmu.config import ConfigError, helicopter_from_dict, load_helicopter
-from heli_fmu.kernel_params import kernel_params
+from heli_fmu.data.config import ConfigError, helicopter_from_dict, load_helicopter
+from heli_fmu.physics.kernel_params import kernel_params
 
 PAPER_TOML = load_helicopter.__globals__["resources"].files("heli_fmu").joinpath(
     "data/paper_helicopter.toml").read_text()
@@ -254,6 +254,6 @@ def test_shipped_names_and_paths():
 
 @pytest.mark.parametrize("name", ["bo105", "lynx"])
 def test_the_shipped_helicopters_load(name):
-    from heli_fmu.config import helicopter_names
+    from heli_fmu.data.config import helicopter_names
     assert name in helicopter_names()
     assert load_helicopter(name).main_rotor.blades == 4

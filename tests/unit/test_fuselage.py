@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.airframe import fuselage_force, fuselage_loads, table_value
-from heli_fmu.config import load_helicopter
-from heli_fmu.kernel_params import kernel_params, with_values
-from heli_fmu.linearize import BASELINE_STATE, linearize
+from heli_fmu.physics import conventions as C
+from heli_fmu.physics.airframe import fuselage_force, fuselage_loads, table_value
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.kernel_params import kernel_params, with_values
+from heli_fmu.solvers.linearize import BASELINE_STATE, linearize
 
 HELI = load_helicopter()
 P = kernel_params(HELI, C.UNIFORM)

@@ -1,9 +1,13 @@
-"""The import graph of heli_fmu: acyclic, and the physics imports nothing above it.
+"""The import graph of heli_fmu: acyclic, layered, and a core that stands alone.
 
-Every ``import`` and ``from ... import`` counts, at module level and inside functions (a
-function-level import is still a dependency, only a later one). Blocks under
-``if __name__ == "__main__":`` are left out: they are a script's entry point (``python -m
-heli_fmu.bench`` calls the CLI), not something importing the module runs.
+Every ``import`` and ``from ... import`` counts, at module level, inside functions (a
+function-level import is still a dependency, only a later one) and under ``if __name__ ==
+"__main__":``. A ``__main__.py`` module is an entry point (``python -m heli_fmu.bench``
+calls the CLI): the top layer, which nothing imports.
+
+The core (data, physics, output, solvers, model) imports no interface and no package that
+only an extra installs, except inside ``try: ... except ImportError`` (an optional
+accelerator with a fallback, or a clear message naming the extra).
 """
 
 from __future__ import annotations
@@ -14,9 +18,17 @@ from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[2] / "heli_fmu"
 
-PHYSICS = ("rotor", "inflow", "airframe", "rigid_body", "dynamics", "vec3", "conventions",
-           "config", "kernel_params")
-ABOVE_PHYSICS = ("trim", "linearize", "simulate", "cli", "fmu", "ssp", "sweep", "hq")
+#: the core, lowest layer first: a module of a layer imports only modules of its own or a
+#: lower layer (``heli_fmu`` itself, the package's ``__init__``, and ``extras`` are the
+#: base; ``model`` the top: the native API over physics and solvers)
+CORE_LAYERS = (("", "extras"), ("data",), ("physics", "output"), ("solvers",), ("model",))
+CORE_RANK = {name: rank for rank, names in enumerate(CORE_LAYERS) for name in names}
+#: the interfaces: each imports the core, and the core imports none of them
+INTERFACES = ("fmu", "cli", "ssp", "sweep", "hq", "studies", "bench")
+#: third-party packages that only an extra installs (pyproject.toml); the core installs
+#: with numpy, scipy and numba alone
+OPTIONAL = ("fmpy", "pythonfmu", "libcosimpy", "ecospy", "dask", "distributed", "bokeh",
+            "xarray", "zarr", "tqdm", "control", "matplotlib", "pyarrow")
 
 #: imports that close a cycle in modules this test's author does not own, each with its
 #: reason; they are left out of the cycle check (empty: none)
@@ -28,11 +40,6 @@ def module_name(path: Path, package: Path = PACKAGE) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _is_main_guard(node: ast.AST) -> bool:
-    return (isinstance(node, ast.If) and isinstance(node.test, ast.Compare)
-            and isinstance(node.test.left, ast.Name) and node.test.left.id == "__name__")
-
-
 def _imports(tree: ast.AST, module: str, is_package: bool):
     """(module, names) of each import in a module's code: ``from X import a, b`` gives
     (X, [a, b]), ``import X`` (X, [])."""
@@ -40,8 +47,6 @@ def _imports(tree: ast.AST, module: str, is_package: bool):
     stack = [tree]
     while stack:
         node = stack.pop()
-        if _is_main_guard(node):
-            continue
         stack.extend(ast.iter_child_nodes(node))
         if isinstance(node, ast.Import):
             yield from ((a.name, []) for a in node.names)
@@ -83,13 +88,51 @@ def find_cycle(g: dict[str, set[str]], skip=frozenset()) -> list[str] | None:
 
 
 def _layer(module: str) -> str:
+    """The part of heli_fmu a module belongs to: its first name under heli_fmu (``""`` for
+    the package itself), ``__main__`` for an entry point."""
+    if module.endswith(".__main__"):
+        return "__main__"
     return module.split(".")[1] if "." in module else ""
+
+
+def _guarded(node: ast.AST, parents: dict) -> bool:
+    """The node sits in the body of a ``try`` that catches ImportError."""
+    while node in parents:
+        child, node = node, parents[node]
+        if isinstance(node, ast.Try) and child in node.body:
+            for h in node.handlers:
+                names = [h.type] if not isinstance(h.type, ast.Tuple) else h.type.elts
+                if any(isinstance(n, ast.Name) and n.id in ("ImportError",
+                                                            "ModuleNotFoundError")
+                       for n in names):
+                    return True
+    return False
+
+
+def third_party_imports(package: Path = PACKAGE):
+    """(module, top-level name imported, guarded) of every absolute import outside heli_fmu."""
+    for path in package.rglob("*.py"):
+        name = module_name(path, package)
+        tree = ast.parse(path.read_text(), str(path))
+        parents = {c: p for p in ast.walk(tree) for c in ast.iter_child_nodes(p)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+                targets = [node.module]
+            else:
+                continue
+            for t in targets:
+                top = t.split(".")[0]
+                if top != "heli_fmu":
+                    yield name, top, _guarded(node, parents)
 
 
 def test_graph_is_read():
     g = import_graph()
     assert "heli_fmu.cli.main" in g["heli_fmu.cli"]           # from .main import main
     assert "heli_fmu.fmu.harness" in g["heli_fmu.cli.fmu_commands"]   # in a function
+    assert "heli_fmu.cli.main" in g["heli_fmu.bench.__main__"]   # an entry point
 
 
 def test_no_import_cycle():
@@ -108,10 +151,52 @@ def test_no_cycle_between_subpackages():
     assert cycle is None, "import cycle between parts of heli_fmu: " + " -> ".join(cycle)
 
 
-def test_physics_imports_nothing_above_it():
-    bad = [(a, b) for a, bs in import_graph().items() for b in bs
-           if _layer(a) in PHYSICS and _layer(b) in ABOVE_PHYSICS]
-    assert not bad, f"physics modules import higher layers: {bad}"
+def test_every_part_is_placed():
+    """Every module is in a core layer, an interface or an entry point: a new folder has
+    to be placed here (and in docs/architecture.md) before it can be imported."""
+    parts = {_layer(m) for m in import_graph()}
+    assert parts <= set(CORE_RANK) | set(INTERFACES) | {"__main__"}, \
+        parts - set(CORE_RANK) - set(INTERFACES) - {"__main__"}
+
+
+def test_core_imports_only_lower_layers():
+    """data < physics, output < solvers < model; no core module imports an interface or
+    an entry point."""
+    bad = [(a, b) for a, bs in import_graph().items() if _layer(a) in CORE_RANK
+           for b in bs if _layer(b) not in CORE_RANK or CORE_RANK[_layer(b)] >
+           CORE_RANK[_layer(a)]]
+    assert not bad, f"core modules import above their layer: {bad}"
+
+
+def test_nothing_imports_an_entry_point():
+    bad = [(a, b) for a, bs in import_graph().items() for b in bs if _layer(b) == "__main__"]
+    assert not bad, bad
+
+
+def test_core_imports_no_optional_extra():
+    """The core runs with numpy, scipy and numba only: an extra's package is imported
+    only where a missing one is caught."""
+    bad = sorted({(m, top) for m, top, guarded in third_party_imports()
+                  if _layer(m) in CORE_RANK and top in OPTIONAL and not guarded})
+    assert not bad, f"core modules import optional packages unguarded: {bad}"
+
+
+def test_the_layer_tests_can_fail(tmp_path):
+    """The same checks on a package whose solver imports the CLI, and whose physics
+    imports dask outside a try, find both."""
+    pkg = tmp_path / "heli_fmu"
+    for d in ("solvers", "cli", "physics"):
+        (pkg / d).mkdir(parents=True)
+        (pkg / d / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "solvers" / "trim.py").write_text("from ..cli import main\n")
+    (pkg / "physics" / "a.py").write_text("import dask\ntry:\n    import pyarrow\n"
+                                          "except ImportError:\n    pyarrow = None\n")
+    g = import_graph(pkg)
+    assert "heli_fmu.cli" in g["heli_fmu.solvers.trim"]
+    found = {(m, top, guarded) for m, top, guarded in third_party_imports(pkg)}
+    assert found == {("heli_fmu.physics.a", "dask", False),
+                     ("heli_fmu.physics.a", "pyarrow", True)}
 
 
 def test_cycle_detector_finds_a_cycle(tmp_path):
@@ -120,10 +205,9 @@ def test_cycle_detector_finds_a_cycle(tmp_path):
     pkg.mkdir()
     (pkg / "__init__.py").write_text("")
     (pkg / "a.py").write_text("def f():\n    from . import b\n")
-    (pkg / "b.py").write_text("from .a import f\nif __name__ == '__main__':\n"
-                              "    import heli_fmu.c\n")
+    (pkg / "b.py").write_text("from .a import f\n")
     (pkg / "c.py").write_text("import heli_fmu.b\n")
     g = import_graph(pkg)
-    assert g["heli_fmu.b"] == {"heli_fmu.a"}          # the __main__ block is left out
+    assert g["heli_fmu.b"] == {"heli_fmu.a"}
     assert sorted(set(find_cycle(g))) == ["heli_fmu.a", "heli_fmu.b"]
     assert find_cycle(g, {("heli_fmu.a", "heli_fmu.b")}) is None

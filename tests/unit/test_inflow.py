@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import scipy.optimize
 
-from heli_fmu.inflow.drees import drees_coefficients, drees_harmonics
-from heli_fmu.inflow.momentum import momentum_inflow
-from heli_fmu.inflow.pitt_peters import pitt_peters_rates
+from heli_fmu.physics.inflow.drees import drees_coefficients, drees_harmonics
+from heli_fmu.physics.inflow.momentum import momentum_inflow
+from heli_fmu.physics.inflow.pitt_peters import pitt_peters_rates
 
 CT = 0.0056
 
@@ -163,10 +163,10 @@ def test_updated_drees_inflow_in_the_kernel_is_momentum_theory_of_the_instant():
     """Updated Drees (eq. 2 with the instantaneous thrust): the kernel's lambda_0 solves
     lambda_0 = C_T / (2 sqrt(mu^2 + (mu_z + lambda_0)^2)) with the C_T it reports, and its
     harmonics are lambda_0 times the Drees k_c, k_s (wind along hub x here)."""
-    from heli_fmu import conventions as C
-    from heli_fmu.config import load_helicopter
-    from heli_fmu.dynamics import derivatives, work_arrays
-    from heli_fmu.kernel_params import kernel_params
+    from heli_fmu.physics import conventions as C
+    from heli_fmu.data.config import load_helicopter
+    from heli_fmu.physics.dynamics import derivatives, work_arrays
+    from heli_fmu.physics.kernel_params import kernel_params
     p = kernel_params(load_helicopter(), C.UPDATED_DREES)
     x = np.zeros(C.N_STATES)
     x[C.IU], x[C.IW] = 40.0, 1.5
@@ -206,7 +206,7 @@ def test_wind_azimuth_of_sideways_flight(rotation):
     rotor (azimuth 0 over the tail, 90 deg to the right) flying to the right: the blade
     moving right is the one over the tail (az = 0), so the wind azimuth is -90 deg; for a
     clockwise rotor, +90 deg. Flying forward: 0."""
-    from heli_fmu.inflow.momentum import wind_axes
+    from heli_fmu.physics.inflow.momentum import wind_axes
     assert wind_axes(0.1, 0.0, rotation) == pytest.approx((0.1, 1.0, 0.0))
     assert wind_axes(0.0, 0.1, rotation) == pytest.approx((0.1, 0.0, -rotation))
     mu, c, s = wind_axes(0.06, 0.08, rotation)
@@ -216,11 +216,11 @@ def test_wind_azimuth_of_sideways_flight(rotation):
 def test_updated_drees_in_sideslip():
     """Updated Drees with the wind from the side: lambda_0 still solves eq. (2) with the
     reported thrust, and the harmonics are the Drees pair turned by the wind azimuth."""
-    from heli_fmu import conventions as C
-    from heli_fmu.config import load_helicopter
-    from heli_fmu.dynamics import derivatives, work_arrays
-    from heli_fmu.inflow.momentum import wind_axes
-    from heli_fmu.kernel_params import kernel_params
+    from heli_fmu.physics import conventions as C
+    from heli_fmu.data.config import load_helicopter
+    from heli_fmu.physics.dynamics import derivatives, work_arrays
+    from heli_fmu.physics.inflow.momentum import wind_axes
+    from heli_fmu.physics.kernel_params import kernel_params
     p = kernel_params(load_helicopter(), C.UPDATED_DREES)
     x = np.zeros(C.N_STATES)
     x[C.IU], x[C.IV], x[C.IW] = 30.0, 20.0, 1.0

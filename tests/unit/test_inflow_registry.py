@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from heli_fmu import conventions as C
+from heli_fmu.physics import conventions as C
 from heli_fmu.fmu.interface import ENUMERATIONS
-from heli_fmu.inflow_registry import REGISTRY, by_id, by_name
+from heli_fmu.physics.inflow.registry import REGISTRY, by_id, by_name
 
 
 def test_conventions_and_the_fmu_enumeration_follow_the_registry():

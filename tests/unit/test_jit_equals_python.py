@@ -9,10 +9,10 @@ import numpy as np
 
 SCRIPT = r"""
 import json, numpy as np
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.kernel_params import kernel_params
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives, work_arrays
+from heli_fmu.physics.kernel_params import kernel_params
 rng = np.random.default_rng(7)
 out = []
 for m in range(4):
@@ -47,8 +47,8 @@ def test_compiled_and_python_kernels_agree():
 def test_every_model_shares_the_one_record_dtype():
     """numba types a structured array quickly only for a dtype object it has seen: every
     record must use the one RECORD_DTYPE object (an equal copy is slower at every call)."""
-    from heli_fmu.config import load_helicopter
-    from heli_fmu.kernel_params import RECORD_DTYPE, kernel_params, with_values
+    from heli_fmu.data.config import load_helicopter
+    from heli_fmu.physics.kernel_params import RECORD_DTYPE, kernel_params, with_values
 
     a = kernel_params(load_helicopter(), 1)
     b = kernel_params(load_helicopter().replace({"body.mass": 3000.0}), 4, stations=8)

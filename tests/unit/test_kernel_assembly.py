@@ -5,11 +5,11 @@ written."""
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives
-from heli_fmu.inflow.pitt_peters import pitt_peters_rates
-from heli_fmu.kernel_params import kernel_params
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives
+from heli_fmu.physics.inflow.pitt_peters import pitt_peters_rates
+from heli_fmu.physics.kernel_params import kernel_params
 
 
 def _state(u=0.0):

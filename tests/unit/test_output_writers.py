@@ -11,10 +11,10 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from heli_fmu import csv_format, results_io
-from heli_fmu.atomic import CSVWriter, OutputError, write_csv
-from heli_fmu.conventions import OUTPUT_NAMES
-from heli_fmu.simulate import COLUMNS
+from heli_fmu.output import csv_format, results_io
+from heli_fmu.output.atomic import CSVWriter, OutputError, write_csv
+from heli_fmu.physics.conventions import OUTPUT_NAMES
+from heli_fmu.solvers.simulate import COLUMNS
 
 
 def _numbers(n_rows, n_cols, seed=0):
@@ -152,7 +152,7 @@ def test_unwritable_table_path_fails_before_the_work(tmp_path):
 
 
 def test_result_array_is_the_columns_of_a_result():
-    from heli_fmu.simulate import SimulationResult
+    from heli_fmu.solvers.simulate import SimulationResult
     t = np.array([0.0, 0.5])
     n = len(OUTPUT_NAMES)
     y = np.arange(2.0 * n).reshape(2, n)

@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.config import PARAMETER_INFO, load_helicopter
-from heli_fmu.kernel_params import (ARRAY_COUNTS, FROM_TABLE, RECORD_DTYPE, KernelParams,
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import PARAMETER_INFO, load_helicopter
+from heli_fmu.physics.kernel_params import (ARRAY_COUNTS, FROM_TABLE, RECORD_DTYPE, KernelParams,
                                     kernel_params)
-from heli_fmu.parameters import BY_KEY, REQUIRED, TABLE, markdown_table
+from heli_fmu.data.parameters import BY_KEY, REQUIRED, TABLE, markdown_table
 
 ROOT = Path(__file__).resolve().parents[2]
 #: kernel fields computed in kernel_params (not a copy of one parameter)

@@ -17,12 +17,12 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.kernel_params import kernel_params, with_values
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives, work_arrays
+from heli_fmu.physics.kernel_params import kernel_params, with_values
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import FlightCondition
+from heli_fmu.solvers.trim import FlightCondition
 
 ROUND_OFF = 1e-9
 

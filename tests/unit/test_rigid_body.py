@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu.rigid_body import (attitude_rates, earth_velocity, gyroscopic_terms, solve3,
+from heli_fmu.physics.rigid_body import (attitude_rates, earth_velocity, gyroscopic_terms, solve3,
                                  translational_rates)
 
 

@@ -20,10 +20,10 @@ import numpy as np
 import pytest
 import scipy.integrate
 
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.kernel_params import kernel_params
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives, work_arrays
+from heli_fmu.physics.kernel_params import kernel_params
 
 HELI = load_helicopter()
 MR = HELI.main_rotor

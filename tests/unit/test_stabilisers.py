@@ -13,12 +13,12 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.airframe import stabiliser_loads
-from heli_fmu.kernel_params import with_values
-from heli_fmu.linearize import body_derivatives
+from heli_fmu.physics import conventions as C
+from heli_fmu.physics.airframe import stabiliser_loads
+from heli_fmu.physics.kernel_params import with_values
+from heli_fmu.solvers.linearize import body_derivatives
 from heli_fmu.model import HelicopterModel
-from heli_fmu.trim import FlightCondition, Trimmer, trim_body_state
+from heli_fmu.solvers.trim import FlightCondition, Trimmer, trim_body_state
 
 ROUND_OFF = 1e-9
 DELTA_I = math.radians(1.0)

@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.config import load_helicopter
-from heli_fmu.dynamics import derivatives, work_arrays
-from heli_fmu.kernel_params import kernel_params, with_values
-from heli_fmu.rotor.tail_rotor import (
+from heli_fmu.physics import conventions as C
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.dynamics import derivatives, work_arrays
+from heli_fmu.physics.kernel_params import kernel_params, with_values
+from heli_fmu.physics.rotor.tail_rotor import (
     tail_rotor_flapping,
     tail_rotor_loads,
     tail_rotor_power,

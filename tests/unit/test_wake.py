@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu import conventions as C
-from heli_fmu.airframe import (WAKE_BAND, airframe_loads, fuselage_loads, stabiliser_loads,
+from heli_fmu.physics import conventions as C
+from heli_fmu.physics.airframe import (WAKE_BAND, airframe_loads, fuselage_loads, stabiliser_loads,
                                wake_fraction, wake_velocity)
-from heli_fmu.config import load_helicopter
-from heli_fmu.kernel_params import kernel_params, with_values
+from heli_fmu.data.config import load_helicopter
+from heli_fmu.physics.kernel_params import kernel_params, with_values
 
 P = kernel_params(load_helicopter(), C.DYNAMIC)
 ROUND_OFF = 1e-9

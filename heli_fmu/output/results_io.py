@@ -35,8 +35,9 @@ def write_parquet(f, columns, data) -> None:
     """A float64 Parquet table with these column names into a binary file object (no
     dictionary encoding: time histories hardly repeat, and trying costs ten times the
     write)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    from ..extras import require
+    pa = require("pyarrow", "Parquet output")
+    pq = require("pyarrow.parquet", "Parquet output")
     table = pa.table({name: pa.array(data[:, j]) for j, name in enumerate(columns)})
     pq.write_table(table, f, use_dictionary=False)
 
@@ -179,7 +180,8 @@ def result_array(result) -> np.ndarray:
 
 def read_parquet(path) -> tuple[tuple, np.ndarray]:
     """(columns, 2-D float64 array) of a Parquet result file."""
-    import pyarrow.parquet as pq
+    from ..extras import require
+    pq = require("pyarrow.parquet", "reading Parquet")
     table = pq.read_table(path)
     data = np.column_stack([c.to_numpy() for c in table.columns]) if table.num_columns \
         else np.empty((table.num_rows, 0))

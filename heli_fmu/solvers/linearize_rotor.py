@@ -49,12 +49,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import conventions as C
-from .dynamics import derivatives, work_arrays
+from ..physics import conventions as C
+from ..physics.dynamics import derivatives, work_arrays
 from .integrators import one_step, scratch
 from .linearize import (BASELINE_CONTROL, BASELINE_STATE, LinearModel,
                         check_perturbation_scale)
-from .rotor.mbc import from_mbc, to_mbc
+from ..physics.rotor.mbc import from_mbc, to_mbc
 from .trim import STEPS_PER_REV, TrimError
 
 FLAP_STATES = C.MBC_NAMES

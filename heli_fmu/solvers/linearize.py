@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import conventions as C
+from ..physics import conventions as C
 from .inner_loop import INNER_TOLERANCE, InnerLoopError, converged_revolution
 from .trim import OperatingPoint
 
@@ -121,7 +121,8 @@ class LinearModel:
         outputs ``conventions.LINEAR_OUTPUTS`` (the states, ``psi_dot`` and ``h_dot``, see
         ``output_matrix``). A and B are the model's own arrays (copied); D is zero.
         """
-        import control               # only here: keeps the FMU's start-up light
+        from ..extras import require     # only here: keeps the FMU's start-up light
+        control = require("control", "a python-control state-space model")
         Cm = self.output_matrix()
         return control.ss(self.A.copy(), self.B.copy(), Cm,
                           np.zeros((Cm.shape[0], len(self.inputs))),

@@ -27,10 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import conventions as C
-from . import results_io
-from .model import HelicopterModel
-from .simulate import SimulationDiverged, Step
+from ..physics import conventions as C
+from ..output import results_io
+from ..model import HelicopterModel
+from ..solvers.simulate import SimulationDiverged, Step
 
 BODY = ("u", "v", "w", "p", "q", "r", "theta", "phi")
 CANDIDATE_STEPS_DEG = (20.0, 15.0, 12.0, 10.0, 7.5, 6.0, 5.0, 4.0, 3.0, 2.0, 1.0, 0.5, 0.25, 0.2)
@@ -124,7 +124,7 @@ s.freeInstance()
 """
 
 
-WORKER = Path(__file__).resolve().parent / "bench_worker.py"
+WORKER = Path(__file__).resolve().parent / "worker.py"
 
 
 def _run_worker(cmd, env=None):
@@ -146,7 +146,7 @@ def _worker_file(path, *args):
 
 def fmu_rtf(fmu, step_deg, duration=10.0, repeats=5, inflows=C.INFLOW_MODELS):
     """The same job natively and through the FMU with fmpy at a 0.01 s communication
-    step, interleaved in one worker process (bench_worker.py): medians of the wall
+    step, interleaved in one worker process (bench/worker.py): medians of the wall
     times and of the per-round FMU/native ratios."""
     out = {}
     for inflow in inflows:
@@ -305,10 +305,10 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
     tasks' own compute time as the worker measured it. The 1- and 2-worker clusters are
     up together and each round runs the in-process loop, then the 1-worker and the
     2-worker sweep; ``speedup_2_over_1`` is the median of the rounds' ratios."""
-    from .sweep import engine
-    from .sweep.spec import load_spec
-    from .sweep.store import open_results
-    from .sweep.tasks import run_point, warm
+    from ..sweep import engine
+    from ..sweep.spec import load_spec
+    from ..sweep.store import open_results
+    from ..sweep.tasks import run_point, warm
     out: dict = {"points": 2 * points_per_inflow, "repeats": repeats,
                  "compute": "trim, power, eigenvalues",
                  "load_average_before": list(os.getloadavg())}
@@ -369,8 +369,8 @@ def sweep_throughput(points_per_inflow=16, repeats=3, workers=(1, 2)) -> dict:
 def hq_assessment(quick=False) -> dict:
     """One full handling-qualities assessment at hover (heli_fmu.hq.bench); quick: short
     sweeps, one run."""
-    from .hq.assess import Settings
-    from .hq.bench import hq_assessment_time
+    from ..hq.assess import Settings
+    from ..hq.bench import hq_assessment_time
     if quick:
         settings = Settings(omega_min=1.0, omega_max=20.0, sweep_duration=15.0,
                             sweep_start=0.2, sweep_fade=2.0, quickness_sizes_deg=(1.0,))
@@ -477,7 +477,3 @@ def format_table(r: dict) -> str:
                      f"(empty compile cache), later runs {s['later_runs_median_s']:.2f} s")
     return "\n".join(lines)
 
-
-if __name__ == "__main__":
-    from heli_fmu.cli import main     # the arguments are parsed there (heli-fmu bench)
-    sys.exit(main(["bench", *sys.argv[1:]]))

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import conventions as C
+from ..physics import conventions as C
 from .integrators import periodic_solution
 
 STEPS_PER_REV = 72            # 5 deg azimuth, as in the paper

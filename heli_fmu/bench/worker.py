@@ -1,7 +1,7 @@
 """Benchmark worker: one job natively and through the FMU, interleaved in one process so
 that both see the same machine load (the FMU/native ratio is taken within each round).
 
-    python bench_worker.py FMU INFLOW STEP_DEG DURATION REPEATS
+    python heli_fmu/bench/worker.py FMU INFLOW STEP_DEG DURATION REPEATS
 
 Run as a script in a fresh process, never imported by heli_fmu: the FMU is loaded first,
 so it runs the heli_fmu copy bundled in it, and the native runs then import that same
@@ -59,7 +59,7 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
     from heli_fmu.fmu.fmu_worker import input_signal
     from heli_fmu.fmu.interface import enum_item
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.simulate import Step
+    from heli_fmu.solvers.simulate import Step
 
     n_steps = int(round(duration / COMM_STEP))
     step = Step(*STEP_INPUT)

@@ -15,13 +15,13 @@ from collections import namedtuple
 
 import numpy as np
 
-from .conventions import (EULER, IAZIMUTH, IBETA, ILAMBDA, IP, IQ, IR, ITHETA,
+from ..physics.conventions import (EULER, IAZIMUTH, IBETA, ILAMBDA, IP, IQ, IR, ITHETA,
                           IU, IV, IW, N_AUX, N_BLADES, N_STATES, RK4)
-from .dynamics import derivatives
-from .inflow_registry import REGISTRY
-from .jit import njit
-from .outputs import outputs_from
-from .rotor.main_rotor import N_WORK
+from ..physics.dynamics import derivatives
+from ..physics.inflow.registry import REGISTRY
+from ..physics.jit import njit
+from ..physics.outputs import outputs_from
+from ..physics.rotor.main_rotor import N_WORK
 
 TWO_PI = 2.0 * math.pi
 

@@ -1,6 +1,6 @@
 """Helicopter data: frozen dataclasses loaded from a TOML file, SI units inside.
 
-Every parameter is one row of ``heli_fmu.parameters.TABLE``; the dataclasses here, the
+Every parameter is one row of ``heli_fmu.data.parameters.TABLE``; the dataclasses here, the
 loader, ``PARAMETER_INFO`` (the FMU/SSP parameters) and the kernel fields follow from it.
 One dotted name per parameter (``main_rotor.radius``) serves the file, the FMU parameter
 and the SSP parameter. Angles are written in degrees under keys ending in ``_deg`` and

@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 
 
-from . import conventions as C
+from ..physics import conventions as C
 from .input_law import REACHED_TOLERANCE, reached
 
 

@@ -4,7 +4,7 @@
 field holds the same numbers as a one-element numpy structured array, which is what the
 compiled kernels take: numba passes an array in well under a microsecond, where unboxing
 a 50-field tuple costs several. A field that copies a parameter is named in that
-parameter's row of ``heli_fmu.parameters.TABLE`` (``kernel``) and filled from it; derived
+parameter's row of ``heli_fmu.data.parameters.TABLE`` (``kernel``) and filled from it; derived
 quantities (flap inertia, spring, normalisations) are computed here, not stored in files.
 """
 
@@ -15,9 +15,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .config import Helicopter
+from ..data.config import Helicopter
 from .jit import JIT_DISABLED
-from .parameters import MAX_TABLE_POINTS, TABLE
+from ..data.parameters import MAX_TABLE_POINTS, TABLE
 
 #: Gauss-Legendre points along the aerodynamic span. The blade-element integrands of this
 #: model (linear lift, small angles, linear twist and inflow) are polynomials of degree 3

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import conventions as C
-from .atomic import write_csv
+from ..physics import conventions as C
+from ..output.atomic import write_csv
 from .inputs import Doublet, Multistep3211, Step, parse_step  # noqa: F401 (re-exported)
 from .integrators import advance_from, march, record_point
-from .outputs import N_OUTPUTS
+from ..physics.outputs import N_OUTPUTS
 from .trim import OperatingPoint
 
 MIN_AZIMUTH_STEP_DEG = 0.01

@@ -1,8 +1,8 @@
 """The inflow models, one line each: name, id, label, whether it has states of its own,
 whether it is held (lambda_0 a trim unknown, kept at its trim value in a time
-response), and the functions that implement it ("module:function" under heli_fmu.inflow).
+response), and the functions that implement it ("module:function" under heli_fmu.physics.inflow).
 
-This module imports nothing of the package and sits outside heli_fmu/inflow/, so
+This module imports nothing of the package and sits outside heli_fmu/physics/inflow/, so
 conventions.py can read the names from it without importing the models (which use
 conventions' state layout). The kernel cannot call a function from this list at run time (numba), so the models'
 functions are called from one place, inflow/dispatch.py, by the ``id`` given here.
@@ -31,7 +31,7 @@ class InflowModel:
     def function(self, index: int = 0):
         """The Python (or numba) function ``functions[index]``."""
         module, name = self.functions[index].split(":")
-        return getattr(importlib.import_module(f"heli_fmu.inflow.{module}"), name)
+        return getattr(importlib.import_module(f"heli_fmu.physics.inflow.{module}"), name)
 
 
 REGISTRY: tuple[InflowModel, ...] = (

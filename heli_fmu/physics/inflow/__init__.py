@@ -10,6 +10,6 @@ they keep their trim values (section 3.3). Updated Drees is algebraic; dynamic i
 integrated with the flap. The kernel calls the models from inflow/dispatch.py.
 """
 
-from ..inflow_registry import NAMES, REGISTRY, InflowModel, by_id, by_name
+from .registry import NAMES, REGISTRY, InflowModel, by_id, by_name
 
 __all__ = ["NAMES", "REGISTRY", "InflowModel", "by_id", "by_name"]

@@ -242,5 +242,5 @@ def markdown_table() -> str:
     return "\n".join(rows) + "\n"
 
 
-if __name__ == "__main__":             # python -m heli_fmu.parameters: the docs table
+if __name__ == "__main__":             # python -m heli_fmu.data.parameters: the docs table
     print(markdown_table(), end="")

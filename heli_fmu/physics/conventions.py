@@ -19,7 +19,7 @@ Axes and signs (fixed once for the whole package):
 
 from __future__ import annotations
 
-from . import inflow_registry as _inflow_registry
+from .inflow import registry as _inflow_registry
 
 N_BLADES = 4
 

@@ -19,6 +19,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+
 #: rows formatted per pass (bounds the text held in memory: about 15 MB for 29 columns)
 CHUNK_ROWS = 20_000
 #: threads that format columns side by side (pyarrow's kernels run without the GIL), at
@@ -69,8 +70,7 @@ def _layout_class(col: np.ndarray) -> np.ndarray:
 def _arrow_column(col: np.ndarray):
     """One column as a pyarrow string array spelled like repr; a column of long runs of
     one number (a control held between its changes) formats each run once."""
-    import pyarrow as pa
-    import pyarrow.compute as pc
+    pa, pc = _arrow()
     bits = col.view(np.uint64)                # -0.0 is not 0.0, each NaN its own run
     starts = np.flatnonzero(np.r_[True, bits[1:] != bits[:-1]])
     if 4 * starts.size < col.size:
@@ -104,8 +104,7 @@ def _usable_processors() -> int:
 
 def _arrow_bytes(data: np.ndarray):
     """The CSV rows as one pyarrow buffer (ASCII), formatted column by column in C."""
-    import pyarrow as pa
-    import pyarrow.compute as pc
+    pa, pc = _arrow()
     if data.shape[0] == 0:
         return pa.py_buffer(b"")
     columns = [np.ascontiguousarray(data[:, j]) for j in range(data.shape[1])]
@@ -127,12 +126,23 @@ def _arrow_rows(data: np.ndarray) -> str:
 
 
 @functools.cache
-def _arrow_spells_like_repr() -> bool:
+def _arrow():
+    """(pyarrow, pyarrow.compute), or None without pyarrow (the [parquet] extra); imported
+    when the first CSV is formatted, not when heli_fmu is (the FMU's start-up)."""
     try:
-        probes = np.array(_PROBES).reshape(-1, 1)
-        return _arrow_rows(probes) == _repr_rows(probes)
+        import pyarrow
+        import pyarrow.compute
     except ImportError:
+        return None
+    return pyarrow, pyarrow.compute
+
+
+@functools.cache
+def _arrow_spells_like_repr() -> bool:
+    if _arrow() is None:
         return False
+    probes = np.array(_PROBES).reshape(-1, 1)
+    return _arrow_rows(probes) == _repr_rows(probes)
 
 
 def format_csv_bytes(data):

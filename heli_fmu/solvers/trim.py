@@ -16,11 +16,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import conventions as C
-from .dynamics import hub_kinematics
-from .inflow.dispatch import held_harmonics
-from .inflow.momentum import momentum_inflow
-from .inflow_registry import by_name
+from ..physics import conventions as C
+from ..physics.dynamics import hub_kinematics
+from ..physics.inflow.dispatch import held_harmonics
+from ..physics.inflow.momentum import momentum_inflow
+from ..physics.inflow.registry import by_name
 from .inner_loop import (INNER_TOLERANCE, MAX_INNER_REVS, STEPS_PER_REV,  # noqa: F401
                          InnerLoopError, converged_revolution)
 
