@@ -18,14 +18,13 @@ Test sets (the mutant is killed when the command fails):
   quick, run as plain Python (HELI_FMU_NO_JIT=1), a few seconds a mutant. Every test in it
   is part of the default run, so a mutant it kills the default run kills too: the fast
   score is a lower bound of the default run's.
-* ``full``: the default test run (``python -m pytest -x -q``), with a fresh numba cache
-  directory for every mutant (numba's on-disk cache is keyed on each file's time stamp, so a
-  compiled caller in another file would otherwise keep the unmutated callee); about
-  4-5 minutes a mutant.
+* ``full``: the default test run (``python -m pytest -x -q``); every core kernel
+  recompiles for each mutant (heli_fmu.physics.jit stamps the cache with the hash of all
+  the core's sources), about 4-5 minutes a mutant.
 * ``survivors``: for a session already run (``--resume DIR``), run its survivors only
   again, against the test set given by ``--survivor-tests`` (``fast`` as above, or
-  ``physics``: the default run's unit, regression and integration tests, compiled with a
-  fresh numba cache, about a minute a mutant).
+  ``physics``: the default run's unit, regression and integration tests, compiled, about
+  a minute a mutant).
 
 Needs the test extra (``pip install -e ".[test]"``: cosmic-ray, sympy).
 """
@@ -46,16 +45,16 @@ REPO = Path(__file__).resolve().parents[1]
 
 #: the physics modules: rotor, inflow, rigid body, the assembled kernel, the airframe parts
 MODULES = [
-    "heli_fmu/rotor/blade_element.py",
-    "heli_fmu/rotor/flapping.py",
-    "heli_fmu/rotor/tail_rotor.py",
-    "heli_fmu/rotor/mbc.py",
-    "heli_fmu/inflow/drees.py",
-    "heli_fmu/inflow/momentum.py",
-    "heli_fmu/inflow/pitt_peters.py",
-    "heli_fmu/rigid_body.py",
-    "heli_fmu/dynamics.py",
-    "heli_fmu/airframe.py",
+    "heli_fmu/physics/rotor/blade_element.py",
+    "heli_fmu/physics/rotor/flapping.py",
+    "heli_fmu/physics/rotor/tail_rotor.py",
+    "heli_fmu/physics/rotor/mbc.py",
+    "heli_fmu/physics/inflow/drees.py",
+    "heli_fmu/physics/inflow/momentum.py",
+    "heli_fmu/physics/inflow/pitt_peters.py",
+    "heli_fmu/physics/rigid_body.py",
+    "heli_fmu/physics/dynamics.py",
+    "heli_fmu/physics/airframe.py",
 ]
 
 #: physics mutations: a sign or an operation changed, or a number changed
@@ -93,7 +92,7 @@ def runner_script(work: Path, tests: str) -> Path:
         env = "export HELI_FMU_NO_JIT=1"
         args = FAST_TESTS
     else:
-        env = 'export NUMBA_CACHE_DIR="$(mktemp -d)"; trap \'rm -rf "$NUMBA_CACHE_DIR"\' EXIT'
+        env = ""        # a mutated core source changes the cache stamp: all recompile
         args = [] if tests == "full" else PHYSICS_TESTS
     script = work / "run_tests.sh"
     script.write_text("#!/bin/sh\n"
