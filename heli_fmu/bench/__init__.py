@@ -102,28 +102,6 @@ def native_rtf(step_deg, duration=10.0, repeats=3, inflows=C.INFLOW_MODELS):
     return out
 
 
-_STARTUP_WORKER = r"""
-import json, os, sys, time
-t0 = time.perf_counter()
-from fmpy import extract
-from fmpy.fmi2 import FMU2Slave
-from fmpy import read_model_description
-fmu = sys.argv[1]
-unzip = extract(fmu)
-md = read_model_description(unzip)
-s = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier,
-              instanceName="bench")
-s.instantiate()
-s.setupExperiment(startTime=0.0)
-s.enterInitializationMode()
-s.exitInitializationMode()
-t1 = time.perf_counter()
-print(json.dumps(t1 - t0))
-s.terminate()
-s.freeInstance()
-"""
-
-
 WORKER = Path(__file__).resolve().parent / "worker.py"
 
 
@@ -136,12 +114,9 @@ def _run_worker(cmd, env=None):
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
-def _worker(code, *args, env=None):
-    return _run_worker(["-c", code, *map(str, args)], env)
-
-
-def _worker_file(path, *args):
-    return _run_worker([str(path), *map(str, args)])
+def _worker(*args, env=None):
+    """bench/worker.py in a fresh process; its last line of stdout, JSON."""
+    return _run_worker([str(WORKER), *map(str, args)], env)
 
 
 def fmu_rtf(fmu, step_deg, duration=10.0, repeats=5, inflows=C.INFLOW_MODELS):
@@ -150,8 +125,9 @@ def fmu_rtf(fmu, step_deg, duration=10.0, repeats=5, inflows=C.INFLOW_MODELS):
     times and of the per-round FMU/native ratios."""
     out = {}
     for inflow in inflows:
-        r = _worker_file(WORKER, fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
-                         repeats)
+        case = {"body": BODY, "comm_step": COMM_STEP, "step_input": STEP_INPUT}
+        r = _worker("job", fmu, C.INFLOW_MODELS.index(inflow) + 1, step_deg, duration,
+                    repeats, json.dumps(case))
         w = r["wall_s"]
         out[inflow] = {
             "wall_s": w, "ratio_fmu_to_native": r["ratio_fmu_to_native"],
@@ -168,8 +144,8 @@ def fmu_startup(fmu, later_runs=5):
     run on a machine), then with the cache it left (later runs)."""
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, HELI_FMU_CACHE_DIR=cache)
-        first = _worker(_STARTUP_WORKER, fmu, env=env)
-        later = [_worker(_STARTUP_WORKER, fmu, env=env) for _ in range(later_runs)]
+        first = _worker("startup", fmu, env=env)
+        later = [_worker("startup", fmu, env=env) for _ in range(later_runs)]
     return {"first_run_s": first, "later_runs_median_s": statistics.median(later),
             "later_runs_s": later}
 

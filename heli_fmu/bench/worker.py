@@ -1,13 +1,14 @@
 """Benchmark worker: one job natively and through the FMU, interleaved in one process so
 that both see the same machine load (the FMU/native ratio is taken within each round).
 
-    python heli_fmu/bench/worker.py FMU INFLOW STEP_DEG DURATION REPEATS
+    python heli_fmu/bench/worker.py job FMU INFLOW STEP_DEG DURATION REPEATS CASE_JSON
+    python heli_fmu/bench/worker.py startup FMU     # seconds to instantiate + initialise
 
-Run as a script in a fresh process, never imported by heli_fmu: the FMU is loaded first,
-so it runs the heli_fmu copy bundled in it, and the native runs then import that same
-copy. The job is the benchmark case of heli_fmu.bench (trim, then the hover 1 deg
-collective step at 0.5 s held to DURATION, every output recorded every 0.01 s), whose
-constants, input law and input table come from that copy too. Timed, each round:
+Run as a script in a fresh process, never imported by heli_fmu: the FMU is loaded first
+(through fmu/host.py, loaded by its path), so it runs the heli_fmu copy bundled in it, and
+the native runs then import that same copy. The job is the benchmark case of
+heli_fmu.bench, passed as CASE_JSON (trim, then the hover 1 deg collective step at 0.5 s
+held to DURATION, every output recorded every 0.01 s). Timed, each round:
 
 * native: ``HelicopterModel.trim`` and ``simulate`` (the model built beforehand);
 * FMU, a loop of FMI calls: reset, parameters, initialise (the FMU trims itself), then
@@ -33,33 +34,57 @@ import statistics
 import sys
 import time
 
+_T0 = time.perf_counter()         # the start-up is timed from here (numpy, fmpy, the FMU)
+
 if __name__ == "__main__" and sys.path and os.path.abspath(sys.path[0]) == \
         os.path.dirname(os.path.abspath(__file__)):
     del sys.path[0]       # the script's own directory holds heli_fmu modules: keep them out
 
 import ctypes
+import importlib.util
 
 import numpy as np
 
 
-def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: int) -> dict:
-    from fmpy import extract, read_model_description, simulate_fmu
-    from fmpy.fmi2 import FMU2Slave
+def _load(relative: str, name: str):
+    """A module of the source tree's heli_fmu by its path (relative to heli_fmu/), under a
+    private name, without importing the package."""
+    path = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        *relative.split("/"))
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
-    unzip = extract(fmu_path)
-    md = read_model_description(unzip)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
+
+fmu_worker = _load("fmu/fmu_worker.py", "_heli_fmu_bench_fmu_worker")
+
+
+def startup(fmu_path: str) -> float:
+    """Seconds from nothing loaded (numpy, fmpy, the FMU) to an initialised (trimmed)
+    instance."""
+    t0 = _T0
+    host = fmu_worker.host.FMUHost(fmu_path, instance_name="bench")
+    host.initialize()
+    t1 = time.perf_counter()
+    host.close()
+    return t1 - t0
+
+
+def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: int,
+         case: dict) -> dict:
+    from fmpy import simulate_fmu
+
+    host = fmu_worker.host.FMUHost(fmu_path, instance_name="bench")
+    fmu, unzip, md, vr = host.fmu, host.unzipdir, host.md, host.vr
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     out_vrs = [vr[n] for n in outputs]
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
-    fmu.instantiate()
-    # the FMU has imported its heli_fmu copy; the case and the native model come from it
-    from heli_fmu.bench import BODY, COMM_STEP, STEP_INPUT
-    from heli_fmu.fmu.fmu_worker import input_signal
+    # the FMU has imported its heli_fmu copy; the native model comes from it
     from heli_fmu.fmu.interface import enum_item
     from heli_fmu.model import HelicopterModel
     from heli_fmu.solvers.simulate import Step
+    BODY, COMM_STEP, STEP_INPUT = case["body"], case["comm_step"], tuple(case["step_input"])
+    input_signal = fmu_worker.input_signal
 
     n_steps = int(round(duration / COMM_STEP))
     step = Step(*STEP_INPUT)
@@ -177,8 +202,11 @@ def main(fmu_path: str, inflow: int, step_deg: float, duration: float, repeats: 
 
 if __name__ == "__main__":
     try:
-        result = main(sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]),
-                      int(sys.argv[5]))
+        if sys.argv[1] == "startup":
+            result = startup(sys.argv[2])
+        else:
+            result = main(sys.argv[2], int(sys.argv[3]), float(sys.argv[4]),
+                          float(sys.argv[5]), int(sys.argv[6]), json.loads(sys.argv[7]))
         print(json.dumps(result))
         code = 0
     except Exception as exc:            # one line for the benchmark to report

@@ -7,8 +7,9 @@ what runs is the heli_fmu copy bundled in the FMU, not the installed one::
     python fmu_worker.py warm FMU                  # instantiate, initialise, a few steps
     python fmu_worker.py cosim CASE.json OUT.npz   # libcosimpy run (use the OSP variant)
 
-This file imports only the standard library, numpy, fmpy, libcosimpy and, by its path,
-heli_fmu/solvers/input_law.py (which imports nothing).
+This file imports only the standard library, numpy, fmpy, libcosimpy and, by their paths,
+heli_fmu/fmu/host.py (the one fmpy driver) and heli_fmu/solvers/input_law.py (which
+import nothing of heli_fmu).
 
 A case is a JSON object: ``fmu`` (path), ``duration`` and ``comm_step`` (s),
 ``start_values`` (FMU variable name -> value, SI; enumerations as integers), ``steps``
@@ -20,7 +21,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import sys
 
 if __name__ == "__main__" and sys.path and os.path.abspath(sys.path[0]) == \
@@ -32,21 +32,22 @@ import importlib.util
 import numpy as np
 
 CONTROLS = ("theta_0", "theta_1c", "theta_1s", "theta_tr")
-STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
-def _load_input_law():
-    """heli_fmu/solvers/input_law.py by its path, under a private name: the worker never imports
-    heli_fmu, whose FMU-bundled copy must be the one the FMU runs."""
+def _load(relative: str, name: str):
+    """A module of heli_fmu by its path (relative to heli_fmu/), under a private name: the
+    worker never imports heli_fmu, whose FMU-bundled copy must be the one the FMU runs."""
     path = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        "solvers", "input_law.py")
-    spec = importlib.util.spec_from_file_location("_heli_fmu_worker_input_law", path)
+                        *relative.split("/"))
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault(name, module)
     spec.loader.exec_module(module)
-    return module
+    return sys.modules[name]
 
 
-input_law = _load_input_law()
+input_law = _load("solvers/input_law.py", "_heli_fmu_worker_input_law")
+host = _load("fmu/host.py", "_heli_fmu_worker_host")
 
 
 def input_signal(steps, duration: float) -> np.ndarray:
@@ -68,46 +69,17 @@ def input_signal(steps, duration: float) -> np.ndarray:
 def run_case(case: dict) -> dict:
     """One fmpy co-simulation. Returns {"result": structured array or None, "log":
     [(status, message)], "error": None or a one-line reason, "stop_time": reached}."""
-    from fmpy import extract, read_model_description, simulate_fmu
-    from fmpy.fmi1 import FMICallException
-    from fmpy.simulation import instantiate_fmu
-
-    log = []
-
-    def logger(_env, _name, status, _category, message):
-        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
-        log.append((STATUS[status] if 0 <= status < len(STATUS) else str(status), text))
-
-    md = read_model_description(case["fmu"])
-    unzipdir = extract(case["fmu"])
-    fmu = instantiate_fmu(unzipdir, md, "CoSimulation", debug_logging=True, logger=logger)
-    result, error = None, None
+    fmu = host.FMUHost(case["fmu"], instance_name="heli_fmu_run")
     try:
-        result = simulate_fmu(
-            unzipdir, start_time=0.0, stop_time=float(case["duration"]),
-            output_interval=float(case["comm_step"]), fmi_type="CoSimulation",
-            start_values=dict(case.get("start_values", {})),
+        result, error = fmu.simulate(
+            float(case["duration"]), float(case["comm_step"]),
+            start_values=case.get("start_values", {}),
             input=input_signal(case.get("steps", []), float(case["duration"])),
-            output=list(case["outputs"]), fmu_instance=fmu)
-    except FMICallException as exc:
-        error = _reason(log) or str(exc)
+            outputs=case["outputs"])
     finally:
-        # freeing is allowed after fmi2Fatal (nothing else may be called then);
-        # simulate_fmu has already called fmi2Terminate after a normal or Discarded run
-        fmu.freeInstance()
-        shutil.rmtree(unzipdir, ignore_errors=True)
+        fmu.close()
     reached = float(result["time"][-1]) if result is not None else 0.0
-    if error is None and reached < float(case["duration"]) - 1e-9:
-        error = f"the FMU stopped at t = {reached:g} s: " + (_reason(log) or "Discard")
-    return {"result": result, "log": log, "error": error, "stop_time": reached}
-
-
-def _reason(log) -> str | None:
-    """The last error-like log message, shortened to its reason."""
-    for status, text in reversed(log):
-        if status in ("FATAL", "ERROR", "DISCARD"):
-            return " ".join(text.split())
-    return None
+    return {"result": result, "log": fmu.log, "error": error, "stop_time": reached}
 
 
 def cosim_case(case: dict) -> dict:

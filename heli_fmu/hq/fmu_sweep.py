@@ -21,7 +21,6 @@ agree to round-off (tests/hq/test_fmu_sweep.py: 1e-9 of each output's scale).
 from __future__ import annotations
 
 import math
-import shutil
 from pathlib import Path
 
 from ..physics import conventions as C
@@ -48,75 +47,55 @@ class FMUSweepError(RuntimeError):
 
 
 class FMUSimulator:
-    """One FMU instance behind the part of the ``Simulator`` interface the sweep uses."""
+    """One FMU instance (fmu.host.FMUHost) behind the part of the ``Simulator`` interface
+    the sweep uses."""
 
     def __init__(self, fmu_path, model, op, azimuth_step_deg: float, integrator: str):
-        from fmpy import extract, read_model_description
-        from fmpy.fmi2 import FMU2Slave
+        from ..fmu.host import FMUHost
         path = Path(fmu_path)
         if not path.is_file():
             raise FileNotFoundError(f"FMU not found: {path}")
-        md = read_model_description(str(path))
-        self._dir = extract(str(path))
-        self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self._dir,
-                             modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName="hq_sweep")
+        self.host = FMUHost(path, instance_name="hq_sweep")
         self.h = model.simulator(op, azimuth_step_deg, integrator).h
         self.time = 0.0
-        self._out_vrs = [self.vr[n] for n in C.OUTPUT_NAMES]
-        self._in_vrs = [self.vr[n] for n in C.CONTROLS]
-        self.fmu.instantiate()
+        self._out_vrs = [self.host.vr[n] for n in C.OUTPUT_NAMES]
+        self._in_vrs = [self.host.vr[n] for n in C.CONTROLS]
         try:
-            self.fmu.setupExperiment(startTime=0.0)
-            self._set_parameters(model, op, azimuth_step_deg, integrator)
-            self.fmu.enterInitializationMode()
-            self.fmu.exitInitializationMode()
+            self.host.initialize(*self._parameters(model, op, azimuth_step_deg, integrator))
         except Exception:
             self.close()
             raise
 
-    def _set_parameters(self, model, op, azimuth_step_deg, integrator):
-        """The FMU's helicopter: the shipped one it is based on (``helicopter``) with
-        every FMU parameter set to the model's value."""
-        f = self.fmu
-        f.setInteger([self.vr["inflow_model"], self.vr["integrator"]],
-                     [I.enum_value("InflowModel", model.inflow),
-                      I.enum_value("Integrator", integrator)])
-        f.setBoolean([self.vr["inputs_are_offsets"]], [False])
-        f.setString([self.vr["helicopter"]], [shipped_base(model.helicopter)])
+    @staticmethod
+    def _parameters(model, op, azimuth_step_deg, integrator) -> tuple[dict, dict]:
+        """The FMU's helicopter: the shipped one it is based on (``helicopter``, set
+        first), then every FMU parameter set to the model's value."""
+        first = {"inflow_model": I.enum_value("InflowModel", model.inflow),
+                 "integrator": I.enum_value("Integrator", integrator),
+                 "inputs_are_offsets": False, "helicopter": shipped_base(model.helicopter)}
         params = model.helicopter.parameters()
-        reals = {"mu": op.condition.mu, "turn_rate": op.condition.turn_rate,
-                 "azimuth_step": math.radians(azimuth_step_deg)}
-        ints = {}
-        for name in I.HELICOPTER_PARAMETERS:
-            (ints if I.BY_NAME[name].type == I.INTEGER else reals)[name] = params[name]
-        f.setReal([self.vr[n] for n in reals], [float(v) for v in reals.values()])
-        if ints:
-            f.setInteger([self.vr[n] for n in ints], [int(v) for v in ints.values()])
+        then = {"mu": op.condition.mu, "turn_rate": op.condition.turn_rate,
+                "azimuth_step": math.radians(azimuth_step_deg),
+                **{name: params[name] for name in I.HELICOPTER_PARAMETERS}}
+        return first, then
 
     def output_list(self) -> list:
-        return self.fmu.getReal(self._out_vrs)
+        return self.host.call("getReal", self._out_vrs)
 
     def set_controls(self, controls) -> None:
-        self.fmu.setReal(self._in_vrs, [float(c) for c in controls])
+        self.host.call("setReal", self._in_vrs, [float(c) for c in controls])
 
     def advance(self, dt: float) -> None:
-        from fmpy.fmi1 import FMICallException
+        from ..fmu.host import FMUCallError
         try:
-            self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=dt)
-        except FMICallException as exc:
+            self.host.step(self.time, dt)
+        except FMUCallError as exc:
             raise FMUSweepError(f"the FMU refused doStep at t = {self.time:.6g} s "
                                 f"(status {exc.status})") from None
         self.time += dt
 
     def close(self) -> None:
-        try:
-            self.fmu.terminate()
-        except Exception:       # an instance that failed to initialise cannot terminate
-            pass
-        self.fmu.freeInstance()
-        shutil.rmtree(self._dir, ignore_errors=True)
+        self.host.close()
 
 
 class _FMUModel:

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..fmu import fmu_worker
 from ..fmu import interface as I
+from ..fmu.host import FMUHost
 from .variables import DIVERGED, ERROR, NO_TRIM, OK
 
 PLUGIN_PREFIX = "heli-fmu-sweep-fmu-"
@@ -36,15 +37,15 @@ except ImportError:  # pragma: no cover - distributed is a dependency
 
 
 class FMUSession(WorkerPlugin):
-    """One FMU per worker: extracted at setup, one instance kept across runs."""
+    """One FMU per worker: extracted at setup, one instance (fmu.host.FMUHost) kept
+    across runs."""
 
     def __init__(self, data: bytes, name: str):
         self.data = data
         self.name = name
         self.dir = None
         self.md = None
-        self.fmu = None
-        self.log: list = []
+        self.host = None
         self.instantiations = 0
         self.runs = 0
         self.fatal_runs = 0           # runs that ended in fmi2Fatal (instance freed)
@@ -64,57 +65,45 @@ class FMUSession(WorkerPlugin):
             shutil.rmtree(self.dir, ignore_errors=True)
             self.dir = None
 
-    def _logger(self, _env, _name, status, _category, message):
-        text = message.decode("utf-8", "replace") if isinstance(message, bytes) else str(message)
-        label = fmu_worker.STATUS[status] if 0 <= status < len(fmu_worker.STATUS) else str(status)
-        self.log.append((label, text))
+    @property
+    def log(self) -> list:
+        return self.host.log if self.host is not None else []
 
     def _free(self):
-        if self.fmu is not None:
+        if self.host is not None:
             try:
-                self.fmu.freeInstance()
+                self.host.close()
             finally:
-                self.fmu = None
+                self.host = None
 
-    def instance(self):
+    def instance(self) -> FMUHost:
         """The kept instance, reset; a new one the first time and after a fatal run."""
-        from fmpy.simulation import instantiate_fmu
-        if self.fmu is None:
-            self.fmu = instantiate_fmu(self.unzipdir, self.md, "CoSimulation",
-                                       debug_logging=True, logger=self._logger)
+        if self.host is None:
+            self.host = FMUHost(self.unzipdir, instance_name="heli_fmu_sweep",
+                                model_description=self.md)
             self.instantiations += 1
         else:
-            self.fmu.reset()
-        return self.fmu
+            self.host.reset()
+        return self.host
 
     def simulate(self, case: dict) -> dict:
         """One run; {"result", "error", "stop_time"} as fmu_worker.run_case."""
-        from fmpy import simulate_fmu
-        from fmpy.fmi1 import FMICallException
-        self.log.clear()
         self.runs += 1
-        fmu = self.instance()
-        result, error = None, None
+        host = self.instance()
         try:
-            result = simulate_fmu(
-                self.unzipdir, start_time=0.0, stop_time=float(case["duration"]),
-                output_interval=float(case["comm_step"]), fmi_type="CoSimulation",
-                start_values=dict(case["start_values"]),
+            result, error = host.simulate(
+                float(case["duration"]), float(case["comm_step"]),
+                start_values=case["start_values"],
                 input=fmu_worker.input_signal(case["steps"], float(case["duration"])),
-                output=list(case["outputs"]), fmu_instance=fmu,
-                model_description=self.md)
-        except FMICallException as exc:
-            error = fmu_worker._reason(self.log) or str(exc)
-            self._free()              # after fmi2Fatal only freeing is allowed
-            self.fatal_runs += 1
+                outputs=case["outputs"])
         except Exception:
             self._free()
             raise
-        self.last_fatal = self.fmu is None
+        if host.state == "fatal":
+            self._free()              # after fmi2Fatal only freeing is allowed
+            self.fatal_runs += 1
+        self.last_fatal = self.host is None
         reached = float(result["time"][-1]) if result is not None else 0.0
-        if error is None and reached < float(case["duration"]) - 1e-9:
-            error = f"the FMU stopped at t = {reached:g} s: " + (
-                fmu_worker._reason(self.log) or "Discard")
         return {"result": result, "error": error, "stop_time": reached}
 
 

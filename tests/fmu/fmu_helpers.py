@@ -3,50 +3,47 @@ heli_fmu import here, so the probes run in a fresh process use the FMU's bundled
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
-from ctypes import byref
+from fmpy import read_model_description
 
-from fmpy import extract, read_model_description
-from fmpy.fmi1 import FMICallException, calloc, free
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-from fmpy.logging import addLoggerProxy
 
-LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+def _load_host():
+    """heli_fmu/fmu/host.py (the project's one fmpy driver) by its path: these helpers run
+    in fresh processes that must not import heli_fmu."""
+    path = Path(__file__).resolve().parents[2] / "heli_fmu" / "fmu" / "host.py"
+    spec = importlib.util.spec_from_file_location("_heli_fmu_test_host", path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault(spec.name, module)
+    spec.loader.exec_module(module)
+    return sys.modules[spec.name]
+
+
+fmu_host = _load_host()
+LABELS = fmu_host.STATUS
 
 
 class Slave:
-    """One instance; .vr by name, .log [(status, message)], .call() -> status or None."""
+    """One instance (an FMUHost); .vr by name, .log [(status, message)], .fmu the fmpy
+    FMU2Slave, .call() -> status or None."""
 
     def __init__(self, fmu_path, name="inst", guid=None):
-        self.md = read_model_description(str(fmu_path))
-        self.dir = extract(str(fmu_path))
-        self.log = []
-
-        def logger(_env, _name, status, _category, message):
-            self.log.append((LABELS[status], message.decode("utf-8", "replace")))
-
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(byref(self.callbacks))
-        self.fmu = FMU2Slave(guid=guid or self.md.guid, unzipDirectory=self.dir,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
-        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=True)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.host = fmu_host.FMUHost(fmu_path, instance_name=name, guid=guid)
+        self.md, self.dir, self.fmu = self.host.md, self.host.unzipdir, self.host.fmu
+        self.log = self.host.log
+        self.vr = self.host.vr
 
     def call(self, fn, *args):
         """None if the call returned OK, else the FMI status number."""
         try:
-            getattr(self.fmu, fn)(*args)
+            self.host.call(fn, *args)
             return None
-        except FMICallException as exc:
+        except fmu_host.FMUCallError as exc:
             return exc.status
 
     def set(self, **values):

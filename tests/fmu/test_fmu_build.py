@@ -70,9 +70,15 @@ def test_fmu_carries_the_package_and_requirements(fmus):
     # numba's cache of the build's warm-up run, next to the kernel sources
     cache = [n for n in names if "__pycache__" in n]
     assert cache and all(n.endswith((".nbi", ".nbc")) for n in cache)
-    assert any(n.startswith("resources/heli_fmu/__pycache__/integrators.advance")
+    assert any(n.startswith("resources/heli_fmu/solvers/__pycache__/integrators.advance")
                for n in cache)
     assert not [n for n in names if "/tests/" in n or "/results/" in n]
+    # the core and the slave's adapter only: no interface, none of the FMU's tooling
+    bundled = {n.split("/")[2] for n in names if n.startswith("resources/heli_fmu/")}
+    assert bundled == {"__init__.py", "extras.py", "model.py", "data", "physics", "output",
+                       "solvers", "fmu"}
+    assert {n.split("/")[3] for n in names if n.startswith("resources/heli_fmu/fmu/")} == \
+        {"__init__.py", "interface.py", "slave.py"}
     assert all(f"{p}>=" in req for p in ("numpy", "scipy", "numba"))
     assert len(bundle["hash"]) == 16 and bundle["python"] == "3.11"
 
