@@ -1,5 +1,7 @@
 """The native API: a helicopter with an inflow model, trimmed, linearised and flown.
 
+    from heli_fmu.model import FlightCondition, HelicopterModel, Step, load_helicopter
+
     model = HelicopterModel(load_helicopter(), inflow="drees")
     op = model.trim(FlightCondition(mu=0.05))          # raises TrimError naming the residual
     lin = model.linearize(op, perturbation_scale=0.1)  # LinearModel(A, B, ...)
@@ -12,25 +14,36 @@ from __future__ import annotations
 
 from collections import OrderedDict
 
-from .physics import conventions as C
 from .data.config import Helicopter, load_helicopter
+from .physics.inflow.registry import DEFAULT_INFLOW, InflowModel, resolve
 from .physics.kernel_params import DEFAULT_STATIONS, kernel_params
-from .solvers.linearize import LinearModel, linearize
-from .solvers.simulate import SimulationResult, Simulator, simulate
-from .solvers.trim import FlightCondition, OperatingPoint, trim_with_continuation
+from .solvers.inputs import Doublet, Multistep3211, Step
+from .solvers.linearize import LinearisationError, LinearModel, linearize
+from .solvers.simulate import SimulationDiverged, SimulationResult, Simulator, simulate
+from .solvers.trim import (FlightCondition, OperatingPoint, TrimError,
+                           trim_with_continuation)
+
+#: the native API in one import (README, "From Python")
+__all__ = ["HelicopterModel", "ModelCache", "load_helicopter", "Helicopter", "InflowModel",
+           "FlightCondition", "OperatingPoint", "TrimError", "LinearModel",
+           "LinearisationError", "SimulationResult", "SimulationDiverged", "Simulator",
+           "Step", "Doublet", "Multistep3211"]
 
 
 class HelicopterModel:
-    """Helicopter data plus an inflow model, compiled into kernel parameters once."""
+    """Helicopter data plus an inflow model, compiled into kernel parameters once.
 
-    def __init__(self, helicopter: Helicopter | None = None, inflow: str = "dynamic",
-                 stations: int = DEFAULT_STATIONS):
+    ``inflow``: an entry of the inflow registry (physics/inflow/registry.py) or its name;
+    ``model.inflow`` is the entry (its ``name``, ``has_states``, ``held``, ``id``).
+    """
+
+    def __init__(self, helicopter: Helicopter | None = None,
+                 inflow: InflowModel | str = DEFAULT_INFLOW, stations: int = DEFAULT_STATIONS):
         self.helicopter = helicopter if helicopter is not None else load_helicopter()
-        self.inflow_id = C.inflow_id(inflow)
-        self.inflow = C.INFLOW_MODELS[self.inflow_id]
+        self.inflow = resolve(inflow)
         if not isinstance(stations, int) or stations < 2:
             raise ValueError(f"blade stations must be an integer >= 2, got {stations!r}")
-        self.params = kernel_params(self.helicopter, self.inflow_id, stations)
+        self.params = kernel_params(self.helicopter, self.inflow, stations)
 
     def trim(self, condition: FlightCondition | None = None,
              initial: OperatingPoint | None = None) -> OperatingPoint:

@@ -12,9 +12,9 @@ from pathlib import Path
 
 from ..physics import conventions as C
 from .errors import CLIError
-from .model_commands import add_speed_args, resolve_mu, say
+from .model_commands import add_inflow_arg, add_speed_args, resolve_mu, say
 from .progress import Progress
-from .types import finite, in_range, inflow_model, output_path, positive
+from .types import finite, in_range, output_path, positive
 
 
 def case_from_args(args):
@@ -139,8 +139,7 @@ def add_commands(sub) -> None:
 
     p = sub.add_parser("fmu-run", help="run the FMU (fmpy) for trim-held step inputs, to CSV")
     p.add_argument("fmu", help="the FMU, e.g. dist/Helicopter.fmu")
-    p.add_argument("--inflow", type=inflow_model, default="dynamic",
-                   help="uniform, drees, updated-drees or dynamic (default dynamic)")
+    add_inflow_arg(p)
     add_speed_args(p)
     p.add_argument("--turn-rate", type=finite, default=0.0, metavar="DEG_PER_S",
                    help="steady coordinated turn rate, deg/s (+ right)")

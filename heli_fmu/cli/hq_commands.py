@@ -28,7 +28,7 @@ def cmd_hq(args) -> int:
 def add_commands(sub) -> None:
     p = sub.add_parser("hq", help="handling-qualities metrics about trim (bandwidth, phase "
                                   "delay, heave, quickness, modes, coupling) into a folder")
-    add_flight_args(p, default_inflow="dynamic")
+    add_flight_args(p)
     p.add_argument("--output", required=True, metavar="DIR",
                    help="report folder (created; an earlier hq report there is replaced)")
     p.add_argument("--fmu", metavar="PATH",

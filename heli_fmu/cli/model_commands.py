@@ -32,10 +32,17 @@ def add_helicopter_arg(p) -> None:
                         "(default: the paper's, Tables 1-2)")
 
 
-def add_flight_args(p, default_inflow: str = "drees") -> None:
+def add_inflow_arg(p) -> None:
+    """--inflow: a name of the inflow registry, the registry's default."""
+    from ..physics.inflow.registry import DEFAULT_INFLOW, NAMES
+    p.add_argument("--inflow", type=inflow_model, default=DEFAULT_INFLOW,
+                   help=f"{', '.join(NAMES)} (default: {DEFAULT_INFLOW}; any case, '-' for "
+                        "'_')")
+
+
+def add_flight_args(p) -> None:
     add_speed_args(p)
-    p.add_argument("--inflow", type=inflow_model, default=default_inflow,
-                   help="uniform, drees, updated-drees or dynamic")
+    add_inflow_arg(p)
     p.add_argument("--turn-rate", type=finite, default=0.0, metavar="DEG_PER_S",
                    help="steady coordinated turn rate, deg/s (+ right)")
     add_helicopter_arg(p)
@@ -218,7 +225,7 @@ def add_commands(sub) -> None:
     p.set_defaults(func=cmd_linearize)
 
     p = sub.add_parser("simulate", help="non-linear response from trim, to CSV")
-    add_flight_args(p, default_inflow="dynamic")
+    add_flight_args(p)
     p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
                    help="step input, e.g. theta_0=1.0@0.5 (repeatable)")
     from ..solvers.simulate import MAX_DURATION, MAX_OUTPUT_ROWS

@@ -40,9 +40,11 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def inflow_model(text: str) -> str:
-    """An inflow model name as conventions spells it ('updated-drees' -> 'updated_drees')."""
+    """An inflow model's registry name ('updated-drees', 'Dynamic' -> 'updated_drees',
+    'dynamic'); the commands hand it to HelicopterModel, which resolves the entry."""
+    from ..physics.inflow.registry import by_name
     try:
-        return C.INFLOW_MODELS[C.inflow_id(text)]
+        return by_name(text).name
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
 

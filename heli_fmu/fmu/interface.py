@@ -20,6 +20,7 @@ from typing import Any
 
 from ..physics import conventions as C
 from ..data.config import PARAMETER_INFO, helicopter_names, load_helicopter
+from ..physics.inflow.registry import DEFAULT_INFLOW, by_name
 from ..physics.inflow.registry import REGISTRY as INFLOW_REGISTRY
 
 INPUT, OUTPUT, PARAMETER, CALCULATED = "input", "output", "parameter", "calculatedParameter"
@@ -189,7 +190,7 @@ def _variables() -> tuple[Variable, ...]:
     v += [
         Variable("inflow_model", PARAMETER, ENUMERATION, "inflow model: " + ", ".join(
                      f"{m.id + 1} {m.name}" for m in INFLOW_REGISTRY),
-                 start=C.DYNAMIC + 1, min=1, max=len(INFLOW_REGISTRY),
+                 start=by_name(DEFAULT_INFLOW).id + 1, min=1, max=len(INFLOW_REGISTRY),
                  declared_type="InflowModel"),
         Variable("mu", PARAMETER, REAL, "trim advance ratio V / (Omega R), level flight",
                  start=0.0, min=0.0, max=0.5),
@@ -228,13 +229,21 @@ def value_reference(name: str) -> int:
 
 
 def enum_value(type_name: str, item: str) -> int:
-    """FMI value of an enumeration item by name ('dynamic' -> 4)."""
-    key = item.strip().lower().replace("-", "_")
+    """FMI value of an enumeration item by name ('dynamic' -> 4), or of an inflow
+    registry entry."""
+    key = str(item).strip().lower().replace("-", "_")      # a name or a registry entry
     for name, value, _ in ENUMERATIONS[type_name]:
         if name == key:
             return value
     raise ValueError(f"unknown {type_name} item {item!r}; choose from "
                      f"{', '.join(ENUM_NAMES[type_name])}")
+
+
+def inflow_model(value: int):
+    """The inflow registry entry of an ``InflowModel`` enumeration value (4 -> dynamic);
+    ValueError names the range."""
+    from ..physics.inflow.registry import by_name
+    return by_name(enum_item("InflowModel", value))
 
 
 def enum_item(type_name: str, value: int) -> str:

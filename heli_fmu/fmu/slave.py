@@ -83,7 +83,7 @@ def _base_parameters(name) -> dict | None:
     return _BASES[name]
 
 
-def _cached_model(name: str, inflow: str, values: dict) -> HelicopterModel:
+def _cached_model(name: str, inflow, values: dict) -> HelicopterModel:
     """HelicopterModel for a shipped helicopter (the base: its file), an inflow model and
     helicopter parameter values, built once per distinct set (ConfigError for values the
     data check refuses)."""
@@ -338,7 +338,7 @@ class HelicopterAdapter(Fmi2Slave):
         FMUParameterError naming the first bad parameter."""
         vals = self._values
         try:
-            inflow = I.enum_item("InflowModel", vals["inflow_model"])
+            inflow = I.inflow_model(vals["inflow_model"])          # the registry entry
         except ValueError as exc:
             raise FMUParameterError(f"inflow_model {exc}") from None
         try:

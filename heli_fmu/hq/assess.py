@@ -44,6 +44,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..physics import conventions as C
+from ..physics.inflow.registry import PAPER_MODELS
 from ..solvers.linearize import BASELINE_STATE
 from ..solvers.trim import FlightCondition
 from .bandwidth import RATE, attitude_bandwidth, reference_frequency
@@ -57,7 +58,6 @@ from .quickness import pulse_quickness
 from .sweep import Chirp
 
 LOW_SPEED_LIMIT = 45.0 * 1852.0 / 3600.0      # m/s, 45 kt: ADS-33E hover and low speed
-INFLOW_COLUMNS = ("uniform", "drees", "updated_drees", "dynamic")
 
 
 @dataclass(frozen=True)
@@ -227,7 +227,7 @@ def assess(model, condition: FlightCondition | None = None, *, fmu=None, boundar
     K = stabilising_gain(lin8)
     omega_ref = reference_frequency(lin8.eigenvalues())
     chirp, window = settings.chirp(), settings.window()
-    out = {"condition": {"inflow": model.inflow, "mu": condition.mu,
+    out = {"condition": {"inflow": model.inflow.name, "mu": condition.mu,
                          "turn_rate_rad_s": condition.turn_rate, "regime": where},
            "settings": asdict(settings),
            "sweep_source": f"fmu {fmu}" if fmu is not None else "native",
@@ -361,7 +361,7 @@ def _quickness(model, op, settings, boundaries, where) -> dict:
 
 
 def reproduce_columns(model_factory=None, conditions=((0.0, "hover"), (0.1, "mu = 0.1")),
-                      inflows=INFLOW_COLUMNS, settings: Settings | None = None,
+                      inflows=PAPER_MODELS, settings: Settings | None = None,
                       progress=None, rotor_linear=None) -> dict:
     """The assessment of the paper's helicopter per inflow model, hover and mu = 0.1.
 

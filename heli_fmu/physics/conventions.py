@@ -92,21 +92,14 @@ FREQUENCY_RESPONSE_OUTPUTS = ("p", "q", "r", "phi", "theta", "psi", VERTICAL_RAT
 """Responses of the handling-qualities Bode data (psi is the integral of psi_dot)."""
 
 INFLOW_MODELS = _inflow_registry.NAMES
-"""Inflow model names (inflow_registry.py); the index is the model id used by the kernel
+"""Inflow model names (inflow/registry.py); the index is the model id used by the kernel
 and, plus one, the FMU enumeration item."""
-UNIFORM, DREES, UPDATED_DREES, DYNAMIC = (_inflow_registry.by_name(n).id for n in
-                                          ("uniform", "drees", "updated_drees", "dynamic"))
 
 INTEGRATORS = ("euler", "rk4")
 EULER, RK4 = range(2)
 
 KNOT = 1852.0 / 3600.0
 """m/s per knot (the international knot, 1852 m per hour)."""
-
-
-def inflow_id(name: str) -> int:
-    """Model id for an inflow name; accepts 'updated-drees' as well as 'updated_drees'."""
-    return _inflow_registry.by_name(name).id
 
 
 def integrator_id(name: str) -> int:

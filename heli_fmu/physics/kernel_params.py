@@ -16,6 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..data.config import Helicopter
+from .inflow.registry import resolve
 from .jit import JIT_DISABLED
 from ..data.parameters import MAX_TABLE_POINTS, TABLE
 
@@ -78,7 +79,7 @@ class KernelParams(NamedTuple):
     vf_x: float
     vf_y: float
     vf_z: float
-    # inflow model id (conventions.INFLOW_MODELS)
+    # inflow model id (inflow/registry.py: InflowModel.id)
     inflow: int
     # airframe physics to come (parameters.TABLE; the defaults leave the paper's model)
     kappa: float        # induced power factor
@@ -145,7 +146,9 @@ def with_values(p: KernelParams, **changes) -> KernelParams:
     return q._replace(record=record(q))
 
 
-def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATIONS) -> KernelParams:
+def kernel_params(heli: Helicopter, inflow, stations: int = DEFAULT_STATIONS) -> KernelParams:
+    """The kernel's parameters of a helicopter with an inflow model (an InflowModel of
+    inflow/registry.py, or its name) and ``stations`` Gauss points along the blade."""
     if not 2 <= stations <= MAX_STATIONS:
         raise ValueError(f"blade stations must be between 2 and {MAX_STATIONS}, got {stations}")
     mr, tr = heli.main_rotor, heli.tail_rotor
@@ -163,6 +166,6 @@ def kernel_params(heli: Helicopter, inflow: int, stations: int = DEFAULT_STATION
         tilt_c=math.cos(mr.shaft_tilt), tilt_s=math.sin(mr.shaft_tilt),
         norm_force=heli.atmosphere.density * mr.disc_area * mr.tip_speed ** 2,
         r_bar=np.ascontiguousarray(r_bar), dr=np.ascontiguousarray(dr),
-        tr_sigma=tr.solidity, inflow=int(inflow),
+        tr_sigma=tr.solidity, inflow=resolve(inflow).id,
     )
     return p._replace(record=record(p))

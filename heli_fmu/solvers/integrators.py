@@ -32,7 +32,7 @@ MAX_FLAP = 1.5          # rad, each blade
 MAX_PITCH = 1.5         # rad, Euler pitch (the Euler angles are singular at pi/2)
 
 #: inflow states integrated in the inner loop, by inflow model id (inflow_registry.py)
-INFLOW_STATES = np.array([3 if m.has_states else 0 for m in REGISTRY])
+N_INFLOW_STATES = np.array([len(m.state_names) for m in REGISTRY])   # by model id
 
 Scratch = namedtuple("Scratch", ("k1", "k2", "k3", "k4", "xt", "aux1", "aux", "wk"))
 """Work arrays of one step: the RK4 stages, the trial state, aux values, blade work."""
@@ -158,7 +158,7 @@ def periodic_solution(x, controls, params_record, steps_per_rev, tol, max_revs, 
     Returns (revolutions run, last revolution-to-revolution difference).
     """
     p = params_record[0]
-    n_rotor = 2 * N_BLADES + INFLOW_STATES[p.inflow]
+    n_rotor = 2 * N_BLADES + N_INFLOW_STATES[p.inflow]
     prev = np.zeros((steps_per_rev, n_rotor))
     cur = np.zeros((steps_per_rev, n_rotor))
     s = scratch()

@@ -18,7 +18,7 @@ How A and B are built (a constant-coefficient model in multi-blade coordinates):
    flap (and inflow) with the body held, RK4 at the trim's 5 deg step, sampled at N
    equally spaced azimuths psi_i (``azimuth_samples``, N dividing 72);
 2. at each psi_i the full non-linear derivative (body free, the blade-body inertial
-   coupling solved, ``dynamics.derivatives`` with frozen=False; ``body_held`` for the
+   coupling solved, ``dynamics.derivatives`` with frozen=False; ``frozen`` for the
    isolated rotor) is written in multi-blade
    coordinates, with the time derivative of the transform at Omega (``mbc_derivatives``):
    with beta_k = beta_0 + beta_1c cos psi_k + beta_1s sin psi_k + beta_d (-1)^k,
@@ -52,17 +52,15 @@ import numpy as np
 from ..physics import conventions as C
 from ..physics.dynamics import derivatives, work_arrays
 from .integrators import one_step, scratch
-from .linearize import (BASELINE_CONTROL, BASELINE_STATE, LinearModel,
+from .linearize import (BASELINE_CONTROL, BASELINE_STATE, LinearisationError, LinearModel,
                         check_perturbation_scale)
 from ..physics.rotor.mbc import from_mbc, to_mbc
-from .trim import STEPS_PER_REV, TrimError
+from .trim import STEPS_PER_REV
 
 FLAP_STATES = C.MBC_NAMES
 """Multi-blade flap coordinates (rad): coning, longitudinal, lateral, differential."""
 FLAP_RATE_STATES = tuple(f"{n}_dot" for n in C.MBC_NAMES)
 """Their time derivatives (rad/s), d/dt in the fixed frame (not the blade rates)."""
-INFLOW_STATES = C.INFLOW_STATE_NAMES
-"""Pitt-Peters inflow states (non-dimensional, hub-frame harmonics already)."""
 
 BASELINE_FLAP = 0.1          # rad
 BASELINE_FLAP_RATE = 1.0     # rad/s
@@ -70,10 +68,10 @@ BASELINE_INFLOW = 0.01       # non-dimensional
 DEFAULT_AZIMUTH_SAMPLES = 24  # 15 deg
 
 
-def rotor_state_names(dynamic_inflow: bool) -> tuple:
-    """State names of the rotor-state model, in the order of A and B."""
-    return (*C.BODY_STATES, *FLAP_STATES, *FLAP_RATE_STATES,
-            *(INFLOW_STATES if dynamic_inflow else ()))
+def rotor_state_names(inflow) -> tuple:
+    """State names of the rotor-state model, in the order of A and B: body, flap, flap
+    rates, and the inflow model's own states (its registry entry's ``state_names``)."""
+    return (*C.BODY_STATES, *FLAP_STATES, *FLAP_RATE_STATES, *inflow.state_names)
 
 
 @dataclass
@@ -148,7 +146,7 @@ def trim_orbit(p, op, azimuth_samples: int) -> list:
 
 def linearize_rotor_states(model, op, perturbation_scale: float = 0.1,
                            azimuth_samples: int = DEFAULT_AZIMUTH_SAMPLES,
-                           body_held: bool = False) -> RotorStateLinearModel:
+                           frozen: bool = False) -> RotorStateLinearModel:
     """Rotor-state linear model about op (see the module docstring for the method).
 
     Args:
@@ -156,15 +154,15 @@ def linearize_rotor_states(model, op, perturbation_scale: float = 0.1,
         op: its OperatingPoint.
         perturbation_scale: factor on the baseline perturbations, as ``linearize``.
         azimuth_samples: azimuths averaged over a revolution; must divide 72.
-        body_held: derivatives with the body held (``dynamics.derivatives`` frozen): the
+        frozen: derivatives with the body held (as ``dynamics.derivatives``' frozen): the
             flap rows are then those of the isolated rotor on a fixed hub.
     Returns:
-        RotorStateLinearModel with 16 states (19 with dynamic inflow), 4 controls.
+        RotorStateLinearModel with 16 states plus the inflow model's own (19 with
+        dynamic inflow), 4 controls. Raises LinearisationError.
     """
     check_perturbation_scale(perturbation_scale)
     p = model.params
-    dynamic = p.inflow == C.DYNAMIC
-    states = rotor_state_names(dynamic)
+    states = rotor_state_names(model.inflow)
     n, m = len(states), len(C.CONTROLS)
     baseline = np.concatenate([BASELINE_STATE, np.full(4, BASELINE_FLAP),
                                np.full(4, BASELINE_FLAP_RATE),
@@ -181,7 +179,7 @@ def linearize_rotor_states(model, op, perturbation_scale: float = 0.1,
             y[:C.N_BODY] = z[:C.N_BODY]
             y[C.ILAMBDA:C.ILAMBDA + n - 16] = z[16:]
             return mbc_derivatives(p, u, y, z[8:12], z[12:16], float(x[C.IAZIMUTH]),
-                                   frozen=body_held)[:n]
+                                   frozen=frozen)[:n]
 
         for j in range(n):
             d = baseline[j] * perturbation_scale
@@ -196,7 +194,7 @@ def linearize_rotor_states(model, op, perturbation_scale: float = 0.1,
     A /= len(orbit)
     B /= len(orbit)
     if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
-        raise TrimError(f"rotor-state linearisation with perturbation scale "
+        raise LinearisationError(f"rotor-state linearisation with perturbation scale "
                         f"{perturbation_scale:g} gave non-finite derivatives")
     return RotorStateLinearModel(A, B, states=states, perturbation_scale=perturbation_scale,
                                  trim_state=op.x0[:C.N_BODY].copy())

@@ -20,7 +20,7 @@ from ..physics import conventions as C
 from ..physics.dynamics import hub_kinematics
 from ..physics.inflow.dispatch import held_harmonics
 from ..physics.inflow.momentum import momentum_inflow
-from ..physics.inflow.registry import by_name
+from ..physics.inflow.registry import InflowModel
 from .inner_loop import (INNER_TOLERANCE, MAX_INNER_REVS, STEPS_PER_REV,  # noqa: F401
                          InnerLoopError, converged_revolution)
 
@@ -87,7 +87,7 @@ class OperatingPoint:
     (body, converged blade flap and inflow at azimuth 0) to start a time response."""
 
     condition: FlightCondition
-    inflow: str
+    inflow: InflowModel            # its entry of physics/inflow/registry.py
     controls: np.ndarray
     theta: float
     phi: float
@@ -104,7 +104,7 @@ class OperatingPoint:
         """The CLI's JSON shape (degrees at the edge)."""
         return {
             "converged": True,            # a trim that does not converge raises TrimError
-            "inflow": self.inflow,
+            "inflow": self.inflow.name,
             "mu": self.condition.mu,
             "turn_rate_deg_s": math.degrees(self.condition.turn_rate),
             "controls_deg": {n: math.degrees(v) for n, v in zip(C.CONTROLS, self.controls)},
@@ -113,9 +113,7 @@ class OperatingPoint:
             "iterations": self.iterations,
             "C_T": self.aux.get("C_T"),
             "lambda_0": self.aux.get("lambda_0"),
-            "main_rotor_power_W": self.aux.get("P_mr"),
-            "tail_rotor_power_W": self.aux.get("P_tr"),
-            "total_power_W": self.aux.get("P_total"),
+            **{name: self.aux.get(name) for name in C.POWER_NAMES},     # W
         }
 
 
@@ -132,13 +130,16 @@ def trim_body_state(mu_speed: float, turn_rate: float, theta: float, phi: float)
 
 class Trimmer:
     """Newton-Raphson trim of one model: anything with ``params`` (KernelParams) and
-    ``inflow`` (the inflow model's name, inflow_registry.py), e.g. a HelicopterModel."""
+    ``inflow`` (its entry of physics/inflow/registry.py), e.g. a HelicopterModel.
+
+    A held inflow model (``inflow.held``: uniform, Drees) has lambda_0 as a seventh
+    unknown; the others converge their inflow in the inner loop."""
 
     def __init__(self, model):
         self.p = model.params
-        self.inflow_name = model.inflow
-        self.time_invariant = by_name(model.inflow).held
-        self.n = 7 if self.time_invariant else 6
+        self.inflow = model.inflow
+        self.held = model.inflow.held
+        self.n = 7 if self.held else 6
         self.x_rotor = np.zeros(C.N_STATES)
 
     # -- one evaluation of the residuals -------------------------------------------
@@ -155,7 +156,7 @@ class Trimmer:
                                        y[4], y[5])
         x[C.IPSI] = x[C.IXE] = x[C.IYE] = x[C.IZE] = 0.0
         x[C.IAZIMUTH] = 0.0
-        if self.time_invariant:
+        if self.held:
             self.set_inflow(x, y[6])
         return x
 
@@ -168,7 +169,7 @@ class Trimmer:
             raise TrimDiverged(str(exc)) from None
         res = np.empty(self.n)
         res[:6] = xdot[:6]
-        if self.time_invariant:
+        if self.held:
             res[6] = y[6] - momentum_inflow(aux[C.A_CT], aux[C.A_MU], aux[C.A_MUZ])
         return res, x, aux
 
@@ -183,7 +184,7 @@ class Trimmer:
         theta_0 = 6.0 * C_W / (sigma * p.a) + 1.5 * lam
         phi = math.atan(V * cond.turn_rate / p.g)
         y = [theta_0, 0.0, 0.0, math.radians(8.0), 0.0, phi]
-        if self.time_invariant:
+        if self.held:
             y.append(lam)
         x = np.zeros(C.N_STATES)
         x[C.ILAMBDA] = lam
@@ -208,11 +209,11 @@ class Trimmer:
     def start_from(self, op: "OperatingPoint") -> np.ndarray:
         """Trim variables and rotor state of a trimmed point (a neighbour, for continuation
         across a grid), as the starting guess of another flight condition."""
-        if op.inflow != self.inflow_name:
+        if op.inflow != self.inflow:
             raise ValueError(f"a trim with {op.inflow} inflow cannot start a "
-                             f"{self.inflow_name} trim")
+                             f"{self.inflow} trim")
         y = [*op.controls, op.theta, op.phi]
-        if self.time_invariant:
+        if self.held:
             y.append(op.x0[C.ILAMBDA])
         self.x_rotor = np.array(op.x0, dtype=float)
         return np.array(y, dtype=float)
@@ -280,7 +281,7 @@ class Trimmer:
                     f"({self._angles(y)})", res))
             if norm < TOLERANCE:
                 aux_d = dict(zip(C.AUX_NAMES, map(float, aux)))
-                return OperatingPoint(cond, self.inflow_name, y[:4].copy(), float(y[4]),
+                return OperatingPoint(cond, self.inflow, y[:4].copy(), float(y[4]),
                                       float(y[5]), x.copy(), float(norm), it, aux_d)
         raise TrimDiverged(self._message(
             f"trim did not converge in {MAX_ITERATIONS} iterations", res))

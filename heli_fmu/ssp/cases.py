@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 from ..physics import conventions as C
+from ..physics.inflow.registry import PAPER_MODELS, by_name
 from ..fmu.harness import Case as RunCase
 from ..solvers.inputs import Step
 from ..studies import (AZIMUTH_STEP_DEG, COMPARED_INFLOWS, CYCLIC_MUS, DURATION, STEP_DEG,
@@ -47,7 +48,7 @@ class Case(RunCase):
     kind: str = "step"
 
     def __post_init__(self):
-        C.inflow_id(self.inflow)
+        by_name(self.inflow)
         C.integrator_id(self.integrator)
         if self.control not in C.CONTROLS:
             raise ValueError(f"{self.name}: unknown control {self.control!r}")
@@ -88,7 +89,7 @@ def _cases() -> tuple:
     out = [_paper_case("fig04_hover_collective", "Fig. 4",
                        f"hover, dynamic inflow, {STEP_DEG:g} deg collective step",
                        "dynamic", 0.0, 0.0, "theta_0", step)]
-    for inflow in C.INFLOW_MODELS:
+    for inflow in PAPER_MODELS:
         out.append(_paper_case(
             f"fig09_collective_{_mu_tag(TABLE4_MU)}_{inflow}", "Fig. 9",
             f"mu = {TABLE4_MU}, {inflow} inflow, {STEP_DEG:g} deg collective step",

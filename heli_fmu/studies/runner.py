@@ -25,7 +25,6 @@ from .settings import AZIMUTH_STEP_DEG, OUTPUT_AZIMUTH_DEG, STEP_TIME, Settings
 FAILURES = (TrimError, LinearisationError, SimulationDiverged)
 """The documented ways a case can fail; anything else is a bug and propagates."""
 
-INFLOW_STATES = C.INFLOW_STATE_NAMES
 
 
 @dataclass

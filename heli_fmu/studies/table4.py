@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from ..physics import conventions as C
+from ..physics.inflow.registry import PAPER_MODELS
 from .report import markdown_table, signed, write_csv, write_text
 from .runner import Context, trim
 
@@ -15,7 +16,7 @@ def study_table4(ctx: Context, paper: dict) -> dict:
     table = paper["table4"]
     names = table["rows"]
     models, csv_rows, worst = {}, [], 0.0
-    for inflow in C.INFLOW_MODELS:
+    for inflow in PAPER_MODELS:
         op = trim(ctx, study, inflow, table["mu"])
         ours = (None if op is None else
                 [math.degrees(v) for v in (*op.controls, op.theta, op.phi)])
@@ -29,13 +30,13 @@ def study_table4(ctx: Context, paper: dict) -> dict:
         models[inflow] = rows
     write_csv(ctx, "table4.csv", ["inflow", "variable", "ours_deg", "paper_deg", "diff_deg"],
               csv_rows)
-    header = ["variable"] + [f"{m} {s}" for m in C.INFLOW_MODELS
+    header = ["variable"] + [f"{m} {s}" for m in PAPER_MODELS
                              for s in ("ours", "paper", "Δ")]
 
     def cell(v):
         return "failed" if v is None else f"{v:.3f}"
 
-    md_rows = [[name] + [cell(models[m][name][key]) for m in C.INFLOW_MODELS
+    md_rows = [[name] + [cell(models[m][name][key]) for m in PAPER_MODELS
                          for key in ("ours_deg", "paper_deg", "diff_deg")] for name in names]
     write_text(ctx, "table4.md",
                f"# Table 4: trim angles (deg) at mu = {table['mu']} for the four inflow "
@@ -61,5 +62,5 @@ def model_minus_paper_markdown(table4: dict, agreement_deg: float) -> str:
         return signed(d) + (" ✓" if abs(d) <= agreement_deg else "")
 
     rows = [[DOC_NAMES[m]] + [cell(table4["models"][m][n]["diff_deg"]) for n in names]
-            for m in C.INFLOW_MODELS]
+            for m in PAPER_MODELS]
     return markdown_table(["inflow"] + [DOC_SYMBOLS[n] for n in names], rows)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..physics import conventions as C
 from .report import Curve, body_panels, grouped_panels, plot_panels
-from .runner import INFLOW_STATES, Context, max_difference, step_run, trim
+from .runner import Context, max_difference, step_run, trim
 from .settings import STEP_DEG, STEP_TIME
 
 TITLES = {"euler": "Euler", "rk4": "RK4"}
@@ -30,7 +30,7 @@ def study_timestep(ctx: Context, paper: dict) -> dict:
                     body_panels(curves[integ]))
     by_column = {TITLES[i]: curves[i] for i in C.INTEGRATORS}
     plot_panels(ctx, "fig05_timestep_inflow.png", "Fig. 5: inflow states, 1° collective "
-                "step in hover, dynamic inflow", grouped_panels(INFLOW_STATES, by_column))
+                "step in hover, dynamic inflow", grouped_panels(C.INFLOW_STATE_NAMES, by_column))
     plot_panels(ctx, "fig06_timestep_blade_flap.png", "Fig. 6: flap of blade 1 (rotating "
                 "frame), 1° collective step in hover", grouped_panels(["beta_1"], by_column))
     plot_panels(ctx, "fig07_timestep_mbc_flap.png", "Fig. 7: multi-blade flap coordinates, "
@@ -56,7 +56,7 @@ def clipped(result, t_end: float) -> dict:
 def convergence(runs: dict) -> dict:
     """Per integrator and azimuth step: largest difference over time from the finest
     step's run (display units: m/s, deg, deg/s)."""
-    variables = (*C.BODY_STATES, *INFLOW_STATES, *C.MBC_NAMES)
+    variables = (*C.BODY_STATES, *C.INFLOW_STATE_NAMES, *C.MBC_NAMES)
     out = {}
     for integ, cases in runs.items():
         if not cases:

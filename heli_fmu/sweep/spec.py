@@ -48,6 +48,7 @@ import numpy as np
 
 from ..physics import conventions as C
 from ..physics.conventions import KNOT
+from ..physics.inflow.registry import by_name
 from ..data.config import PARAMETER_INFO, ConfigError, Helicopter, load_helicopter
 from ..solvers.trim import FlightCondition
 
@@ -211,7 +212,7 @@ def _inflows(raw) -> tuple[str, ...]:
     out = []
     for i, n in enumerate(names):
         try:
-            out.append(C.INFLOW_MODELS[C.inflow_id(str(n))])
+            out.append(by_name(str(n)).name)
         except ValueError as exc:
             raise SpecError(f"inflow[{i}]: {exc}") from None
     if len(set(out)) != len(out):

@@ -10,7 +10,7 @@ import re
 import pytest
 
 from heli_fmu import studies
-from heli_fmu.physics.conventions import INFLOW_MODELS
+from heli_fmu.physics.inflow.registry import PAPER_MODELS as INFLOW_MODELS
 from heli_fmu.studies import run
 
 TABLES = ["table3.csv", "table3.md", "table4.csv", "table4.md", "hq_inflow_models.csv",

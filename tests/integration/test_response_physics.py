@@ -64,7 +64,7 @@ def test_initial_heave_acceleration_after_a_collective_step(get_model, get_trim,
 
 def _bare_body_params(gravity):
     """The kernel with nothing but the rigid body: no air, massless blades, no spring."""
-    p = kernel_params(load_helicopter(), C.UNIFORM)
+    p = kernel_params(load_helicopter(), "uniform")
     return with_values(p, rho=0.0, m_b=0.0, S_beta=0.0, I_beta=1e-9, K_beta=0.0, g=gravity)
 
 

@@ -10,6 +10,7 @@ import pytest
 
 from heli_fmu.physics import conventions as C
 from heli_fmu.solvers.linearize import LinearModel
+from heli_fmu.physics.inflow.registry import by_name
 from heli_fmu.solvers.linearize_rotor import linearize_rotor_states, rotor_state_names
 
 #: Low-frequency modes (|lambda| below 1.5 rad/s: phugoid, heave and yaw subsidences, the
@@ -32,7 +33,7 @@ def case(request, get_model, get_trim):
 def test_states_controls_and_export(case):
     inflow, _, lin = case
     assert isinstance(lin, LinearModel)
-    assert lin.states == rotor_state_names(inflow == "dynamic")
+    assert lin.states == rotor_state_names(by_name(inflow))
     assert lin.states[:C.N_BODY] == C.BODY_STATES
     assert len(lin.states) == (19 if inflow == "dynamic" else 16)
     assert lin.A.shape == (len(lin.states),) * 2 and lin.B.shape == (len(lin.states), 4)
@@ -69,7 +70,7 @@ def test_isolated_rotor_flap_modes_in_hover(get_model, get_trim):
     0.01 rad/s)."""
     model, op = get_model("drees"), get_trim("drees")
     mr, p = model.helicopter.main_rotor, model.params
-    lin = linearize_rotor_states(model, op, body_held=True)
+    lin = linearize_rotor_states(model, op, frozen=True)
     flap = np.linalg.eigvals(lin.A[8:16, 8:16])
     e, x0 = mr.hinge_offset, mr.root_cutout
 

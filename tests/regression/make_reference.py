@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from heli_fmu.physics import conventions as C
+from heli_fmu.physics.inflow.registry import PAPER_MODELS
 from heli_fmu.model import HelicopterModel
 from heli_fmu.solvers.simulate import Step
 from heli_fmu.solvers.trim import FlightCondition
@@ -61,7 +62,7 @@ def compute(inflow: str) -> dict[str, np.ndarray]:
 
 def compute_all() -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
-    for inflow in C.INFLOW_MODELS:
+    for inflow in PAPER_MODELS:
         out.update(compute(inflow))
     return out
 

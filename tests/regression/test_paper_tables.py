@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from heli_fmu.physics import conventions as C
+from heli_fmu.physics.inflow.registry import PAPER_MODELS
 from heli_fmu.solvers.linearize_rotor import mbc_derivatives
 from heli_fmu.physics.rotor.mbc import to_mbc
 
@@ -35,12 +36,12 @@ FLAP = PAPER["flap"]
 def test_paper_results_name_only_known_entries():
     """A named disagreement must name an entry of its table (a misspelt one would leave
     the real entry at the agreement bar and the name unused), and each value a source."""
-    assert set(T4["disagreement_deg"]) <= set(C.INFLOW_MODELS)
+    assert set(T4["disagreement_deg"]) <= set(PAPER_MODELS)
     for rows in T4["disagreement_deg"].values():
         assert set(rows) <= set(ROWS), rows
     for a, bs in T4["difference_disagreement_deg"].items():
         for b, rows in bs.items():
-            assert {a, b} <= set(C.INFLOW_MODELS) and set(rows) <= set(ROWS), (a, b, rows)
+            assert {a, b} <= set(PAPER_MODELS) and set(rows) <= set(ROWS), (a, b, rows)
     assert T4["source"] == "Table 4" and T3["source"] == "Table 3"
     assert all(FLAP[mode]["source"] for mode in FLAP)
     assert len(T3["real_disagreement"]) == len(T3["real"][0])
@@ -61,7 +62,7 @@ def _trim_deg(get_trim, inflow):
     return np.degrees([*op.controls, op.theta, op.phi])
 
 
-@pytest.mark.parametrize("inflow", C.INFLOW_MODELS)
+@pytest.mark.parametrize("inflow", PAPER_MODELS)
 def test_table4_trim_at_mu_005(get_trim, inflow):
     ours = _trim_deg(get_trim, inflow)
     paper = np.array(T4[inflow])

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from heli_fmu.physics import conventions as C
+from heli_fmu.physics.inflow.registry import PAPER_MODELS
 
 from tests.regression.make_reference import DATA, compute
 
@@ -42,7 +43,7 @@ def assert_close(key: str, got: np.ndarray, ref: np.ndarray) -> None:
     assert worst <= RTOL, f"{key}: largest difference {worst:.3g} of its scale"
 
 
-@pytest.mark.parametrize("inflow", C.INFLOW_MODELS)
+@pytest.mark.parametrize("inflow", PAPER_MODELS)
 def test_reference_net(reference, inflow):
     got = compute(inflow)
     expected = sorted(k for k in reference if k.startswith(inflow + "/"))

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from heli_fmu.physics import conventions as C
+from heli_fmu.physics.inflow.registry import PAPER_MODELS
 from heli_fmu.solvers.inputs import Doublet, Multistep3211, Step
 from heli_fmu.ssp import build, sources
 from heli_fmu.ssp.cases import CASES, case
@@ -64,7 +65,7 @@ def test_a_paper_case_is_the_harness_case_of_the_same_run():
 def test_cases_are_the_papers():
     names = {c.name for c in CASES}
     assert "fig04_hover_collective" in names
-    assert {c.inflow for c in CASES if c.figure == "Fig. 9"} == set(C.INFLOW_MODELS)
+    assert {c.inflow for c in CASES if c.figure == "Fig. 9"} == set(PAPER_MODELS)
     for fig, control in (("Fig. 11", "theta_1c"), ("Fig. 12", "theta_1s")):
         cs = [c for c in CASES if c.figure == fig]
         assert {c.mu for c in cs} == {0.1, 0.3} and {c.control for c in cs} == {control}

@@ -96,7 +96,7 @@ def _with(main_rotor=None, drop=(), source="h.toml", **sections):
 
 
 def _kernel_flap(heli):
-    p = kernel_params(heli, 1)
+    p = kernel_params(heli, "drees")
     return [getattr(p, f) for f in KERNEL_FLAP]
 
 
@@ -116,7 +116,7 @@ def test_flap_sets_c_and_b_agree():
     b = _with({"flap_inertia": mr.flap_inertia, "flap_spring": mr.flap_spring}, drop=FLAP_A)
     assert b.main_rotor.flap_frequency == pytest.approx(1.12, rel=1e-12)
     assert _kernel_flap(b) == pytest.approx(_kernel_flap(c), rel=1e-12)
-    p = kernel_params(c, 1)                          # the uniform blade over the span
+    p = kernel_params(c, "drees")                          # the uniform blade over the span
     assert p.m_b == pytest.approx(3 * p.I_beta / (p.R - p.e_R) ** 2, rel=1e-12)
     assert p.S_beta == pytest.approx(p.m_b * (p.R - p.e_R) / 2, rel=1e-12)
 
@@ -192,7 +192,7 @@ def test_the_lock_number_of_any_set_is_checked():
 def test_a_stabiliser_incidence_in_degrees_becomes_radians_and_defaults_to_zero():
     h = _with(horizontal_stabiliser={"incidence_deg": 2.0})
     assert h.horizontal_stabiliser.incidence == pytest.approx(math.radians(2.0))
-    p = kernel_params(h, 1)
+    p = kernel_params(h, "drees")
     assert p.ht_incidence == h.horizontal_stabiliser.incidence and p.vf_incidence == 0.0
 
 
@@ -211,7 +211,7 @@ TABLES = {"reference_area": 10.0, "reference_length": 8.0, "alpha_deg": [-10.0, 
 
 def test_fuselage_tables_reach_the_kernel_record_padded():
     h = _with(fuselage=TABLES)
-    p = kernel_params(h, 1)
+    p = kernel_params(h, "drees")
     assert p.fus_alpha == pytest.approx(np.radians(TABLES["alpha_deg"]))
     assert list(p.fus_cm) == [0.0, 0.0, 0.0]          # a coefficient not given is zero
     rec = p.record[0]

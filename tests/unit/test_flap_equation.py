@@ -55,7 +55,7 @@ def _flap_residual():
 
 def test_symbolic_flap_equation_reduces_to_nu_beta():
     """Sanity of the derivation itself: still hub, small beta -> the notes' nu_beta."""
-    p = kernel_params(load_helicopter(), C.UNIFORM)
+    p = kernel_params(load_helicopter(), "uniform")
     f = _flap_residual()
     b = 1e-7
     # residual = -(I beta'' + ...) => beta'' from the linear part
@@ -84,7 +84,7 @@ def test_kernel_flap_equation_with_body_rates_and_accelerations(seed):
     """Random flap angles, flap rates and body rates, no air: each blade's beta'' from the
     kernel, with the kernel's own p', q', r' (non-zero: the blades push the body), zeroes
     the symbolic flap equation to round-off."""
-    p = with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
+    p = with_values(kernel_params(load_helicopter(), "uniform"), rho=0.0)
     x, xdot = _random_flapping(p, seed)
     omega_dot = xdot[C.IP:C.IP + 3]
     assert np.max(np.abs(omega_dot)) > 0.1       # the coupling is exercised
@@ -106,7 +106,7 @@ def test_kernel_flap_equation_with_body_rates_and_accelerations(seed):
 
 def test_frozen_kernel_flap_equation_has_no_angular_acceleration():
     """frozen=True (trim inner loop) holds the body: the flap equation with omega' = 0."""
-    p = with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
+    p = with_values(kernel_params(load_helicopter(), "uniform"), rho=0.0)
     rng = np.random.default_rng(5)
     x = np.zeros(C.N_STATES)
     x[C.IP:C.IP + 3] = rng.normal(scale=0.5, size=3)
@@ -165,7 +165,7 @@ def test_kernel_body_equations_carry_the_blade_loads(seed, tilt_deg):
     heli = load_helicopter().replace({"main_rotor.shaft_tilt": tau})
     R = np.array([[math.cos(tau), 0, -math.sin(tau)], [0, 1, 0],
                   [math.sin(tau), 0, math.cos(tau)]])
-    p = with_values(kernel_params(heli, C.UNIFORM), rho=0.0)
+    p = with_values(kernel_params(heli, "uniform"), rho=0.0)
     x, xdot = _random_flapping(p, seed)
     loads = _blade_hub_loads()
     F = np.zeros(3)

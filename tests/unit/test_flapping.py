@@ -14,7 +14,7 @@ from heli_fmu.physics.rotor.mbc import from_mbc, to_mbc
 
 
 def _vacuum_params():
-    return with_values(kernel_params(load_helicopter(), C.UNIFORM), rho=0.0)
+    return with_values(kernel_params(load_helicopter(), "uniform"), rho=0.0)
 
 
 def test_in_vacuo_flap_frequency_is_nu_beta():
@@ -81,8 +81,8 @@ def test_multi_blade_coordinates_of_pure_modes():
 def test_four_gauss_stations_integrate_the_span_exactly(inflow):
     """The blade-element integrands are cubic in radius: 4 and 16 points agree."""
     heli = load_helicopter()
-    p4 = kernel_params(heli, C.inflow_id(inflow), 4)
-    p16 = kernel_params(heli, C.inflow_id(inflow), 16)
+    p4 = kernel_params(heli, inflow, 4)
+    p16 = kernel_params(heli, inflow, 16)
     rng = np.random.default_rng(2)
     x = np.zeros(C.N_STATES)
     x[:8] = rng.normal(scale=[3, 3, 1, .2, .2, .2, .1, .1])

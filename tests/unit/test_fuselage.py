@@ -19,7 +19,7 @@ from heli_fmu.physics.kernel_params import kernel_params, with_values
 from heli_fmu.solvers.linearize import BASELINE_STATE, linearize
 
 HELI = load_helicopter()
-P = kernel_params(HELI, C.UNIFORM)
+P = kernel_params(HELI, "uniform")
 RHO = HELI.atmosphere.density
 ROUND_OFF = 1e-9
 S_REF, L_REF = 10.0, 12.0

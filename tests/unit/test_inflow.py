@@ -167,7 +167,7 @@ def test_updated_drees_inflow_in_the_kernel_is_momentum_theory_of_the_instant():
     from heli_fmu.data.config import load_helicopter
     from heli_fmu.physics.dynamics import derivatives, work_arrays
     from heli_fmu.physics.kernel_params import kernel_params
-    p = kernel_params(load_helicopter(), C.UPDATED_DREES)
+    p = kernel_params(load_helicopter(), "updated_drees")
     x = np.zeros(C.N_STATES)
     x[C.IU], x[C.IW] = 40.0, 1.5
     x[C.IBETA:C.IBETA + 4] = [0.04, 0.05, 0.03, 0.045]
@@ -221,7 +221,7 @@ def test_updated_drees_in_sideslip():
     from heli_fmu.physics.dynamics import derivatives, work_arrays
     from heli_fmu.physics.inflow.momentum import wind_axes
     from heli_fmu.physics.kernel_params import kernel_params
-    p = kernel_params(load_helicopter(), C.UPDATED_DREES)
+    p = kernel_params(load_helicopter(), "updated_drees")
     x = np.zeros(C.N_STATES)
     x[C.IU], x[C.IV], x[C.IW] = 30.0, 20.0, 1.0
     x[C.IBETA:C.IBETA + 4] = [0.04, 0.05, 0.03, 0.045]

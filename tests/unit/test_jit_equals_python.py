@@ -50,8 +50,8 @@ def test_every_model_shares_the_one_record_dtype():
     from heli_fmu.data.config import load_helicopter
     from heli_fmu.physics.kernel_params import RECORD_DTYPE, kernel_params, with_values
 
-    a = kernel_params(load_helicopter(), 1)
-    b = kernel_params(load_helicopter().replace({"body.mass": 3000.0}), 4, stations=8)
+    a = kernel_params(load_helicopter(), "drees")
+    b = kernel_params(load_helicopter().replace({"body.mass": 3000.0}), "dynamic", stations=8)
     c = with_values(b, mass=3500.0)
     assert a.record.dtype is RECORD_DTYPE and b.record.dtype is RECORD_DTYPE
     assert c.record.dtype is RECORD_DTYPE and c.record[0]["mass"] == 3500.0

@@ -26,7 +26,7 @@ def _state(u=0.0):
 def test_every_derivative_is_written_and_the_kinematic_rows(inflow, frozen):
     """xdot and aux prefilled with NaN come back finite; beta_k' = beta_dot_k,
     azimuth' = Omega; the inflow rows are zero unless the inflow is dynamic."""
-    p = kernel_params(load_helicopter(), C.inflow_id(inflow))
+    p = kernel_params(load_helicopter(), inflow)
     x = _state(u=20.0)
     xdot = np.full(C.N_STATES, np.nan)
     aux = np.full(C.N_AUX, np.nan)
@@ -44,7 +44,7 @@ def test_dynamic_inflow_rows_are_pitt_peters_in_seconds(u):
     """Pitt-Peters is written in tau = Omega t: the kernel's lambda' (1/s) is Omega times
     its rates at the kernel's own forcing and flight condition; in hover the wind axes
     are the hub axes (cos, sin) = (1, 0), and flying straight ahead too."""
-    p = kernel_params(load_helicopter(), C.DYNAMIC)
+    p = kernel_params(load_helicopter(), "dynamic")
     x = _state(u)
     xdot = np.zeros(C.N_STATES)
     aux = np.zeros(C.N_AUX)

@@ -23,10 +23,11 @@ DERIVED = {"e_R", "S_beta", "I_beta", "K_beta", "tilt_c", "tilt_s", "norm_force"
 def test_the_papers_kernel_values_are_those_before_the_table():
     reference = json.loads((Path(__file__).parent / "data" / "paper_kernel_params.json")
                            .read_text())["values"]
-    p = kernel_params(load_helicopter(), reference["inflow"])
+    # the reference's "inflow" is the id of dynamic inflow in the numbering of its day
+    p = kernel_params(load_helicopter(), "dynamic")
     assert "shaft_tilt" not in p._fields
     for name, value in reference.items():
-        if name == "shaft_tilt":
+        if name in ("shaft_tilt", "inflow"):
             continue
         got = getattr(p, name)
         assert (got.tolist() if isinstance(got, np.ndarray) else got) == value, name
@@ -66,7 +67,7 @@ def test_angles_are_radians_inside_and_degrees_in_the_file():
 
 
 def test_the_record_holds_every_scalar_and_padded_array():
-    p = kernel_params(load_helicopter(), C.UNIFORM)
+    p = kernel_params(load_helicopter(), "uniform")
     assert p.record.dtype is RECORD_DTYPE
     for f, count in ARRAY_COUNTS.items():
         assert p.record[0][count] == len(getattr(p, f))

@@ -39,7 +39,7 @@ def test_hover_power_is_momentum_induced_plus_profile_power(aircraft):
     op = HelicopterModel(heli, inflow="uniform").trim(FlightCondition(mu=0.0))
     mr = heli.main_rotor
     rho, A, tip = heli.atmosphere.density, mr.disc_area, mr.tip_speed
-    p = kernel_params(heli, C.UNIFORM)
+    p = kernel_params(heli, "uniform")
     T = op.aux["C_T"] * p.norm_force
     sigma = mr.blades * mr.chord / (math.pi * mr.radius)
     delta = p.cd0 + p.cd_delta2 * op.aux["C_T"] ** 2
@@ -72,7 +72,7 @@ def _state(u=0.0, w=0.0):
 
 @pytest.mark.parametrize("u", [0.0, 30.0])
 def test_induced_power_factor_adds_kappa_minus_one_T_v_i(u):
-    p1 = kernel_params(load_helicopter(), C.DYNAMIC)
+    p1 = kernel_params(load_helicopter(), "dynamic")
     p2 = with_values(p1, kappa=1.15)
     controls = (0.15, 0.01, -0.02, 0.1)
     a1, a2 = _aux(p1, _state(u), controls), _aux(p2, _state(u), controls)
@@ -85,7 +85,7 @@ def test_induced_power_factor_adds_kappa_minus_one_T_v_i(u):
 @pytest.mark.parametrize("u", [0.0, 40.0])
 def test_thrust_dependent_profile_drag_is_cd0_plus_delta2_CT_squared(u):
     """delta_2 C_T^2 acts as that much more cd0 (the thrust does not depend on the drag)."""
-    p0 = kernel_params(load_helicopter(), C.DYNAMIC)
+    p0 = kernel_params(load_helicopter(), "dynamic")
     controls = (0.15, 0.01, -0.02, 0.1)
     C_T = _aux(p0, _state(u), controls)[C.A_CT]
     with_delta2 = with_values(p0, cd_delta2=38.66)
@@ -103,8 +103,8 @@ def test_thrust_dependent_profile_drag_is_cd0_plus_delta2_CT_squared(u):
 def test_trim_json_and_outputs_carry_the_powers(get_trim):
     op = get_trim("uniform")
     d = op.as_dict()
-    assert d["main_rotor_power_W"] == op.aux["P_mr"] > 0.0
-    assert d["tail_rotor_power_W"] == op.aux["P_tr"] > 0.0
-    assert d["total_power_W"] == pytest.approx(d["main_rotor_power_W"] + d["tail_rotor_power_W"])
+    assert d["P_mr"] == op.aux["P_mr"] > 0.0
+    assert d["P_tr"] == op.aux["P_tr"] > 0.0
+    assert d["P_total"] == pytest.approx(d["P_mr"] + d["P_tr"])
     assert all(C.OUTPUT_UNITS[n] == "W" for n in C.POWER_NAMES)
     assert set(C.POWER_NAMES) <= set(C.OUTPUT_NAMES)

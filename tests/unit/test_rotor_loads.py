@@ -27,7 +27,7 @@ from heli_fmu.physics.kernel_params import kernel_params
 
 HELI = load_helicopter()
 MR = HELI.main_rotor
-P = kernel_params(HELI, C.UNIFORM)
+P = kernel_params(HELI, "uniform")
 LAM = 0.06
 RTOL = 1e-10
 

@@ -19,7 +19,7 @@ def test_hub_velocity_is_the_body_velocity_in_tilted_axes():
     hub x is (cos tau, 0, sin tau). Flying forward, air goes down through a forward-tilted
     disc: mu_z = (u sin tau - w cos tau) / (Omega R) > 0 for small w."""
     h = load_helicopter().replace({"main_rotor.shaft_tilt": TILT})
-    p = kernel_params(h, C.UNIFORM)
+    p = kernel_params(h, "uniform")
     x = np.zeros(C.N_STATES)
     x[C.IU:C.IU + 3] = [50.0, 3.0, 2.0]
     x[C.IQ] = 0.1
@@ -62,7 +62,7 @@ def test_tilted_rotor_sees_the_body_motion_in_hub_axes():
         xi[C.IU:C.IU + 3] = vv
         xi[C.IP:C.IP + 3] = ww
         xdot, aux, wk = work_arrays()
-        derivatives(xi, u, kernel_params(heli, C.DYNAMIC).record[0], True, xdot, aux, wk)
+        derivatives(xi, u, kernel_params(heli, "dynamic").record[0], True, xdot, aux, wk)
         out.append((xdot.copy(), aux.copy()))
     (xa, aa), (xb, ab) = out
     for i in (C.A_CT, C.A_CL, C.A_CM, C.A_MU, C.A_MUZ, C.A_QMR):

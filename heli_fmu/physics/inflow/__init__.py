@@ -1,4 +1,4 @@
-"""Inflow models, chosen by name from one registry (inflow_registry.py).
+"""Inflow models, chosen by name from one registry (registry.py).
 
 * ``uniform``: lambda_i from the mean thrust by momentum theory (eq. 1-2), no harmonics.
 * ``drees``: the same mean, with the Drees first harmonics (eq. 3, physics notes).
@@ -10,6 +10,6 @@ they keep their trim values (section 3.3). Updated Drees is algebraic; dynamic i
 integrated with the flap. The kernel calls the models from inflow/dispatch.py.
 """
 
-from .registry import NAMES, REGISTRY, InflowModel, by_id, by_name
+from .registry import NAMES, PAPER_MODELS, REGISTRY, InflowModel, by_id, by_name, resolve
 
-__all__ = ["NAMES", "REGISTRY", "InflowModel", "by_id", "by_name"]
+__all__ = ["NAMES", "PAPER_MODELS", "REGISTRY", "InflowModel", "by_id", "by_name", "resolve"]

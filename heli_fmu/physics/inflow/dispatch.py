@@ -1,5 +1,5 @@
 """The one place where the kernel chooses an inflow model: a branch on the registry id
-(inflow_registry.py, KernelParams.inflow) for each thing an inflow model does.
+(registry.py, KernelParams.inflow) for each thing an inflow model does.
 
 * inflow_in_use: the induced inflow (lambda_0, lambda_1c, lambda_1s) the blades see.
 * inflow_rates: d/dt of the inflow states (zero for a model without states).
@@ -10,12 +10,18 @@ A new inflow model adds its branch to each function here.
 
 from __future__ import annotations
 
-from ..conventions import DREES, DYNAMIC, ILAMBDA, UPDATED_DREES
+from ..conventions import ILAMBDA
 from ..jit import njit
 from .drees import drees_harmonics
 from .pitt_peters import pitt_peters_rates
+from .registry import by_name
 from .uniform import uniform_harmonics
 from .updated_drees import updated_drees_in_use
+
+# the registry ids this module branches on (compile-time constants of the kernel)
+DREES = by_name("drees").id
+UPDATED_DREES = by_name("updated_drees").id
+DYNAMIC = by_name("dynamic").id
 
 
 @njit(inline="always")

@@ -1,11 +1,17 @@
 """The inflow models, one line each: name, id, label, whether it has states of its own,
 whether it is held (lambda_0 a trim unknown, kept at its trim value in a time
-response), and the functions that implement it ("module:function" under heli_fmu.physics.inflow).
+response), and the functions that implement it ("module:function" under
+heli_fmu.physics.inflow).
 
-This module imports nothing of the package and sits outside heli_fmu/physics/inflow/, so
-conventions.py can read the names from it without importing the models (which use
-conventions' state layout). The kernel cannot call a function from this list at run time (numba), so the models'
-functions are called from one place, inflow/dispatch.py, by the ``id`` given here.
+An entry (``InflowModel``) is what travels from the edge to the kernel: the CLI, the FMU
+enumeration and the sweeps resolve a name or an item to it (``resolve``); a
+``HelicopterModel`` keeps it as ``model.inflow``; the solvers read its ``has_states``,
+``held`` and ``state_names``; the kernel gets its ``id`` (KernelParams.inflow), on which
+inflow/dispatch.py branches (numba cannot call a function taken from this list at run
+time).
+
+This module imports nothing of the package, so conventions.py can read the names from it
+without importing the models (which use conventions' state layout).
 
 Adding an inflow model: a new module in inflow/, one line here, and its branch in
 inflow/dispatch.py.
@@ -27,6 +33,14 @@ class InflowModel:
     has_states: bool      # lambda_0, lambda_1c, lambda_1s are integrated (x' != 0)
     held: bool            # lambda_0 is a trim unknown and is held in a time response
     functions: tuple      # ("module:function", ...) that implement it, in inflow/
+
+    def __str__(self) -> str:
+        return self.name
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """The inflow states it integrates (conventions.INFLOW_STATE_NAMES), or none."""
+        return ("lambda_0", "lambda_1c", "lambda_1s") if self.has_states else ()
 
     def function(self, index: int = 0):
         """The Python (or numba) function ``functions[index]``."""
@@ -50,6 +64,13 @@ assert [m.id for m in REGISTRY] == list(range(len(REGISTRY)))
 
 NAMES: tuple[str, ...] = tuple(m.name for m in REGISTRY)
 
+#: the inflow model used where none is named: the native API, every command, the FMU
+DEFAULT_INFLOW = "dynamic"
+
+#: the four models of the paper (its Table 4 columns, Figs. 9-12): what reproduce, the SSP
+#: cases and the reference results iterate over, by name, whatever else is registered
+PAPER_MODELS: tuple[str, ...] = ("uniform", "drees", "updated_drees", "dynamic")
+
 
 def by_name(name: str) -> InflowModel:
     """The model of a name; accepts 'updated-drees' as well as 'updated_drees'."""
@@ -58,6 +79,15 @@ def by_name(name: str) -> InflowModel:
         if m.name == key:
             return m
     raise ValueError(f"unknown inflow model {name!r}; choose from {', '.join(NAMES)}")
+
+
+def resolve(inflow) -> InflowModel:
+    """The entry of an entry, a name (as by_name) or an id (as by_id)."""
+    if isinstance(inflow, InflowModel):
+        return inflow
+    if isinstance(inflow, int) and not isinstance(inflow, bool):
+        return by_id(inflow)
+    return by_name(str(inflow))
 
 
 def by_id(model_id: int) -> InflowModel:
