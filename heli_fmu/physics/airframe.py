@@ -139,13 +139,6 @@ def surface_normal_force(rho, S, a, u, w, ci, si):
 
 
 @njit
-def stabiliser_loads(p, v_b, omega_b):
-    """Force and moment about the CG of the stabilisers in still air
-    (stabilisers_in_wake)."""
-    return stabilisers_in_wake(p, v_b, omega_b, (0.0, 0.0, 0.0))
-
-
-@njit
 def stabilisers_in_wake(p, v_b, omega_b, v_wake_ht):
     """Force and moment about the CG of the horizontal and vertical stabilisers.
 

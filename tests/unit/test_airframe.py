@@ -18,17 +18,25 @@ import scipy.integrate
 import scipy.optimize
 
 from heli_fmu.physics import conventions as C
-from heli_fmu.physics.airframe import fuselage_force, stabiliser_loads
+from heli_fmu.physics.airframe import fuselage_force, stabilisers_in_wake
 from heli_fmu.data.config import load_helicopter
 from heli_fmu.physics.dynamics import derivatives, work_arrays
 from heli_fmu.physics.kernel_params import kernel_params, with_values
-from heli_fmu.physics.rotor.tail_rotor import tail_rotor_thrust
+from heli_fmu.physics.rotor.tail_rotor import tail_rotor_loads
 
 HELI = load_helicopter()
-P = kernel_params(HELI, C.UNIFORM)
+P = kernel_params(HELI, "uniform")
 RHO = HELI.atmosphere.density
 ROUND_OFF = 1e-9
 
+
+STILL_AIR = (0.0, 0.0, 0.0)                   # no rotor wake at the tailplane
+
+
+def thrust(p, v_tr, theta_tr):
+    """The tail rotor's thrust (N) as the kernel gets it (tail_rotor_loads), for a hub
+    velocity v_tr with no body rates."""
+    return tail_rotor_loads(p, v_tr, (0.0, 0.0, 0.0), theta_tr)[2]
 
 def _inertia():
     return np.array([[P.Ixx, 0, -P.Ixz], [0, P.Iyy, 0], [-P.Ixz, 0, P.Izz]])
@@ -98,7 +106,7 @@ def _check_surface(v_b, F_exp, M_exp, force_axis, moment_axis, **off):
     """The stabiliser loads at body velocity v_b (no rates) equal the closed form, and so
     does the difference the surface makes to the whole kernel (off: the field that
     removes it); returns the moment."""
-    F, M = stabiliser_loads(P, v_b, (0.0, 0.0, 0.0))
+    F, M = stabilisers_in_wake(P, v_b, (0.0, 0.0, 0.0), STILL_AIR)
     np.testing.assert_allclose(F, F_exp, rtol=ROUND_OFF, atol=1e-12)
     np.testing.assert_allclose(M, M_exp, rtol=ROUND_OFF, atol=1e-9)
     x = _state()
@@ -128,7 +136,7 @@ def test_tailplane_pitch_rate_gives_pitch_damping():
     incidence change alpha = -q x / u gives a moment opposing q."""
     hs = HELI.horizontal_stabiliser
     u, q = 50.0, 0.2
-    F, M = stabiliser_loads(P, (u, 0.0, 0.0), (0.0, q, 0.0))
+    F, M = stabilisers_in_wake(P, (u, 0.0, 0.0), (0.0, q, 0.0), STILL_AIR)
     u_local = u + q * hs.z          # (omega x h)_x = q z - r y
     w_local = -q * hs.x             # (omega x h)_z = p y - q x
     Z = -0.5 * RHO * hs.area * hs.lift_slope * u_local * w_local
@@ -163,7 +171,7 @@ def test_fin_side_force_and_yawing_moment_for_a_known_sideslip(beta_deg):
 def test_fin_yaw_rate_gives_yaw_damping():
     vf = HELI.vertical_stabiliser
     u, r = 40.0, 0.3
-    F, M = stabiliser_loads(P, (u, 0.0, 0.0), (0.0, 0.0, r))
+    F, M = stabilisers_in_wake(P, (u, 0.0, 0.0), (0.0, 0.0, r), STILL_AIR)
     v_local = r * vf.x              # (omega x h)_y = r x - p z
     Y = -0.5 * RHO * vf.area * vf.lift_slope * u * v_local
     assert F[1] == pytest.approx(Y, rel=ROUND_OFF)
@@ -203,7 +211,7 @@ def test_tail_rotor_thrust_is_blade_element_momentum_theory(v_tr):
     C_T = _tail_rotor_bemt(theta, v_tr[1] / tip, mu)
     T = C_T * RHO * math.pi * tr.radius ** 2 * tip ** 2
     # the quadrature is good to ~1e-14; brentq's xtol 1e-15 on lambda_i ~ 0.05
-    assert tail_rotor_thrust(P, v_tr, theta) == pytest.approx(T, rel=1e-10)
+    assert thrust(P, v_tr, theta) == pytest.approx(T, rel=1e-10)
 
 
 def test_tail_rotor_thrust_and_moments_through_its_arm():
@@ -213,7 +221,7 @@ def test_tail_rotor_thrust_and_moments_through_its_arm():
     tr = HELI.tail_rotor
     x = _state()
     theta_tr = 0.14
-    T = tail_rotor_thrust(P, (0.0, 0.0, 0.0), theta_tr)
+    T = thrust(P, (0.0, 0.0, 0.0), theta_tr)
     dF, dM = _difference(x, tr_sigma=0.0)
     np.testing.assert_allclose(dF, [0.0, T, 0.0], rtol=ROUND_OFF, atol=ROUND_OFF * T)
     np.testing.assert_allclose(dM, [-tr.hub_z * T, 0.0, tr.hub_x * T], rtol=ROUND_OFF,
@@ -228,9 +236,9 @@ def test_tail_rotor_sees_the_yaw_rate_at_its_arm():
     r = 0.2
     x = _state(r=r)
     dF, _ = _difference(x, tr_sigma=0.0)
-    T = tail_rotor_thrust(P, (0.0, r * tr.hub_x, 0.0), 0.14)
+    T = thrust(P, (0.0, r * tr.hub_x, 0.0), 0.14)
     assert dF[1] == pytest.approx(T, rel=ROUND_OFF)
-    assert T > tail_rotor_thrust(P, (0.0, 0.0, 0.0), 0.14)
+    assert T > thrust(P, (0.0, 0.0, 0.0), 0.14)
 
 
 # --- rigid-body inertia through the kernel ------------------------------------------------

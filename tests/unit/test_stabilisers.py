@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from heli_fmu.physics import conventions as C
-from heli_fmu.physics.airframe import stabiliser_loads
+from heli_fmu.physics.airframe import stabilisers_in_wake
 from heli_fmu.physics.kernel_params import with_values
 from heli_fmu.solvers.linearize import body_derivatives
 from heli_fmu.model import HelicopterModel
@@ -29,8 +29,8 @@ def test_tailplane_incidence_moment_is_the_closed_form(get_model):
     p = with_values(p0, ht_incidence=DELTA_I)
     V = 40.0
     v_b, omega = (V, 0.0, 0.0), (0.0, 0.0, 0.0)
-    F0, M0 = (np.array(a) for a in stabiliser_loads(p0, v_b, omega))
-    F1, M1 = (np.array(a) for a in stabiliser_loads(p, v_b, omega))
+    F0, M0 = (np.array(a) for a in stabilisers_in_wake(p0, v_b, omega, (0.0, 0.0, 0.0)))
+    F1, M1 = (np.array(a) for a in stabilisers_in_wake(p, v_b, omega, (0.0, 0.0, 0.0)))
     # u_s = V cos i, w_s = V sin i: normal force -1/2 rho S a V^2 sin i cos i along
     # (sin i, 0, cos i); its moment about the CG h_z F_x - h_x F_z
     N = -0.5 * p.rho * p.ht_S * p.ht_a * V * V * math.sin(DELTA_I) * math.cos(DELTA_I)
@@ -52,9 +52,9 @@ def test_fin_incidence_acts_as_a_sideslip_to_the_right(get_model):
     p0 = get_model("dynamic").params
     p = with_values(p0, vf_incidence=DELTA_I)
     V = 40.0
-    F_set, _ = stabiliser_loads(p, (V, 0.0, 0.0), (0.0, 0.0, 0.0))
-    F_slip, _ = stabiliser_loads(p0, (V * math.cos(DELTA_I), V * math.sin(DELTA_I), 0.0),
-                                 (0.0, 0.0, 0.0))
+    F_set, _ = stabilisers_in_wake(p, (V, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    F_slip, _ = stabilisers_in_wake(p0, (V * math.cos(DELTA_I), V * math.sin(DELTA_I), 0.0),
+                                    (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     # along the fin's normal (sin i, cos i, 0): the body y axis turned left by i
     N = F_slip[1]
     np.testing.assert_allclose(F_set, [N * math.sin(DELTA_I), N * math.cos(DELTA_I), 0.0],

@@ -16,22 +16,26 @@ from heli_fmu.data.config import load_helicopter
 from heli_fmu.physics.dynamics import derivatives, work_arrays
 from heli_fmu.physics.kernel_params import kernel_params, with_values
 from heli_fmu.physics.rotor.tail_rotor import (
+    shaft_torque,
     tail_rotor_flapping,
     tail_rotor_loads,
-    tail_rotor_power,
     tail_rotor_solution,
-    tail_rotor_thrust,
-    tail_rotor_torque,
 )
 
 HELI = load_helicopter()
-P = kernel_params(HELI, C.UNIFORM)
+P = kernel_params(HELI, "uniform")
 ROUND_OFF = 1e-12
 #: the momentum iteration regularises sqrt(mu^2 + lambda^2) by + 1e-12, which moves the
 #: hover inflow (lambda ~ 0.07) by ~1e-11 relative
 MOMENTUM = 1e-10
 THETA = math.radians(8.0)
 
+
+
+def thrust(p, v_tr, theta_tr):
+    """The tail rotor's thrust (N) as the kernel gets it (tail_rotor_loads), for a hub
+    velocity v_tr with no body rates."""
+    return tail_rotor_loads(p, v_tr, (0.0, 0.0, 0.0), theta_tr)[2]
 
 def _flapping_rotor(**changes):
     """The paper's tail rotor untwisted, with a Lock number and the given changes."""
@@ -87,23 +91,23 @@ def test_hover_power_is_ideal_plus_profile(lock, cd0):
     assert ct == pytest.approx(k * (theta_eff / 3.0 - lam / 2.0), rel=ROUND_OFF)
     assert lam == pytest.approx(math.sqrt(ct / 2.0), rel=MOMENTUM)
     area, tip = math.pi * p["tr_R"] ** 2, p["tr_Omega"] * p["tr_R"]
-    T = tail_rotor_thrust(p, (0.0, 0.0, 0.0), THETA)
+    _, _, T, power = tail_rotor_loads(p, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), THETA)
     ideal = T ** 1.5 / math.sqrt(2.0 * p["rho"] * area)
     profile = p["tr_sigma"] * cd0 / 8.0 * p["rho"] * area * tip ** 3
-    power = tail_rotor_power(p, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), THETA)
     assert power == pytest.approx(ideal + profile, rel=MOMENTUM)
-    assert tail_rotor_torque(p, (0.0, 0.0, 0.0), THETA) == pytest.approx(
-        power / p["tr_Omega"], rel=ROUND_OFF)
+    ct, lam, mu, _, b1c, _ = tail_rotor_solution(p, (0.0, 0.0, 0.0), THETA)
+    assert shaft_torque(p, ct, lam, mu, b1c) == pytest.approx(power / p["tr_Omega"],
+                                                              rel=ROUND_OFF)
     if lock > 0:
         assert b0 > 0          # cones along its thrust
 
 
 def test_coning_with_delta3_lowers_the_thrust_of_a_given_pitch():
     """delta_3 > 0 lowers the effective pitch of the coned blade: less thrust."""
-    free = tail_rotor_thrust(_flapping_rotor(), (0.0, 0.0, 0.0), THETA)
-    coupled = tail_rotor_thrust(_flapping_rotor(tr_delta3=math.radians(30.0)),
+    free = thrust(_flapping_rotor(), (0.0, 0.0, 0.0), THETA)
+    coupled = thrust(_flapping_rotor(tr_delta3=math.radians(30.0)),
                                 (0.0, 0.0, 0.0), THETA)
-    rigid = tail_rotor_thrust(_flapping_rotor(tr_lock=0.0), (0.0, 0.0, 0.0), THETA)
+    rigid = thrust(_flapping_rotor(tr_lock=0.0), (0.0, 0.0, 0.0), THETA)
     assert coupled < free == pytest.approx(rigid, rel=ROUND_OFF)
 
 

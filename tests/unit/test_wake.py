@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from heli_fmu.physics import conventions as C
-from heli_fmu.physics.airframe import (WAKE_BAND, airframe_loads, fuselage_loads, stabiliser_loads,
-                               wake_fraction, wake_velocity)
+from heli_fmu.physics.airframe import (WAKE_BAND, airframe_loads, fuselage_loads,
+                                       stabilisers_in_wake, wake_fraction, wake_velocity)
 from heli_fmu.data.config import load_helicopter
 from heli_fmu.physics.kernel_params import kernel_params, with_values
 
-P = kernel_params(load_helicopter(), C.DYNAMIC)
+P = kernel_params(load_helicopter(), "dynamic")
 ROUND_OFF = 1e-9
 
 
@@ -42,7 +42,7 @@ def test_no_wake_factor_leaves_the_airframe_as_in_still_air():
     rec = _rec(P)
     v, w = (30.0, 1.0, 2.0), (0.01, 0.02, -0.03)
     F, M = airframe_loads(rec, v, w, 0.05, 0.1, 0.0)
-    F_s, M_s = stabiliser_loads(rec, v, w)
+    F_s, M_s = stabilisers_in_wake(rec, v, w, (0.0, 0.0, 0.0))
     F_f, _ = fuselage_loads(rec, v)
     assert F == tuple(a + b for a, b in zip(F_f, F_s))
     assert M == tuple(0.0 + b for b in M_s)
@@ -73,7 +73,7 @@ def test_tailplane_in_the_wake_sees_k_v_i0_down_the_shaft():
 def test_the_wake_leaves_the_tailplane_at_high_speed():
     """Bo105 at 100 kt: mu ~ 0.23, the wake nearly flat (chi near 85 deg) passes above
     the tailplane, 4.6 m behind and 1.5 m below the hub: no wake there."""
-    p = kernel_params(load_helicopter("bo105"), C.DYNAMIC)
+    p = kernel_params(load_helicopter("bo105"), "dynamic")
     chi = math.atan2(0.23, -0.02 + 0.012)
     assert wake_fraction(_rec(p), p.ht_x, p.ht_z, chi) == 0.0
     np.testing.assert_array_equal(
@@ -89,7 +89,7 @@ def test_fuselage_in_the_wake_sees_the_downwash():
     p = with_values(P, wake_fus=k)
     lam0 = 0.06
     F, _ = airframe_loads(_rec(p), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), lam0, 0.0, 0.0)
-    F_s, _ = stabiliser_loads(_rec(p), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    F_s, _ = stabilisers_in_wake(_rec(p), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     v_i = k * lam0 * p.Omega * p.R
     D = 0.5 * p.rho * p.fus_f * v_i * v_i
     np.testing.assert_allclose(np.subtract(F, F_s), [-D * p.tilt_s, 0.0, D * p.tilt_c],

@@ -152,26 +152,11 @@ def tail_rotor_solution(p, v_tr, theta_tr):
     return ct, lam, mu, b0, b1c, b1s
 
 
-@njit
-def tail_rotor_thrust(p, v_tr, theta_tr):
-    """Tail rotor thrust (N) along (0, rotation, 0) for the velocity v_tr (m/s, body axes)
-    of its hub and the pitch theta_tr (rad)."""
-    tip_speed = p.tr_Omega * p.tr_R
-    ct = tail_rotor_solution(p, v_tr, theta_tr)[0]
-    return ct * p.rho * math.pi * p.tr_R ** 2 * tip_speed * tip_speed
-
-
-@njit
-def tail_rotor_torque(p, v_tr, theta_tr):
-    """Tail rotor shaft torque (N m) for the hub velocity v_tr (m/s, body axes) and the
-    pitch theta_tr (rad): induced, climb and profile (module docstring)."""
-    ct, lam, mu, _, b1c, _ = tail_rotor_solution(p, v_tr, theta_tr)
-    return _torque(p, ct, lam, mu, b1c)
-
-
 @njit(inline="always")
-def _torque(p, ct, lam, mu, b1c):
-    """Shaft torque (N m) of a tail-rotor solution (C_T, lambda, mu, beta_1c)."""
+def shaft_torque(p, ct, lam, mu, b1c):
+    """Shaft torque (N m) of a tail-rotor solution (C_T, lambda, mu, beta_1c of
+    tail_rotor_solution): induced and climb C_T (lambda + mu beta_1c), profile
+    sigma cd0 / 8 (1 + 3 mu^2) (module docstring)."""
     cq = ct * (lam + mu * b1c) + p.tr_sigma * p.tr_cd0 / 8.0 * (1.0 + 3.0 * mu * mu)
     tip_speed = p.tr_Omega * p.tr_R
     return cq * p.rho * math.pi * p.tr_R ** 3 * tip_speed * tip_speed
@@ -183,14 +168,6 @@ def _hub_velocity(p, v_b, omega_b):
     return h_tr, add(v_b, cross(omega_b, h_tr))
 
 
-@njit
-def tail_rotor_power(p, v_b, omega_b, theta_tr):
-    """Tail rotor power (W), torque times Omega_tr, for the body velocity v_b (m/s), rates
-    omega_b (rad/s) and the pitch theta_tr (rad)."""
-    v_tr = _hub_velocity(p, v_b, omega_b)[1]
-    return tail_rotor_torque(p, v_tr, theta_tr) * p.tr_Omega
-
-
 @njit(inline="always")
 def tail_rotor_loads(p, v_b, omega_b, theta_tr):
     """(force N, moment about the CG N m, thrust N, power W) of the tail rotor, body
@@ -200,7 +177,7 @@ def tail_rotor_loads(p, v_b, omega_b, theta_tr):
     tip_speed = p.tr_Omega * p.tr_R
     ct, lam, mu, _, b1c, _ = tail_rotor_solution(p, v_tr, theta_tr)
     T_tr = ct * p.rho * math.pi * p.tr_R ** 2 * tip_speed * tip_speed
-    power = _torque(p, ct, lam, mu, b1c) * p.tr_Omega
+    power = shaft_torque(p, ct, lam, mu, b1c) * p.tr_Omega
     if p.tr_lock <= 0.0:
         F_tr = (0.0, p.rotation * T_tr, 0.0)
         return F_tr, cross(h_tr, F_tr), T_tr, power
