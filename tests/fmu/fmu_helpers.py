@@ -20,15 +20,19 @@ LABELS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 
 class Slave:
-    """One instance; .vr by name, .log [(status, message)], .call() -> status or None."""
+    """One instance; .vr by name, .log [(status, message)], .categories [(status,
+    category)] of the same messages, .call() -> status or None."""
 
     def __init__(self, fmu_path, name="inst", guid=None):
         self.md = read_model_description(str(fmu_path))
         self.dir = extract(str(fmu_path))
         self.log = []
+        self.categories = []
 
-        def logger(_env, _name, status, _category, message):
+        def logger(_env, _name, status, category, message):
             self.log.append((LABELS[status], message.decode("utf-8", "replace")))
+            self.categories.append((LABELS[status], (category or b"").decode("utf-8",
+                                                                             "replace")))
 
         self.callbacks = fmi2CallbackFunctions()
         self.callbacks.logger = fmi2CallbackLoggerTYPE(logger)

@@ -116,12 +116,54 @@ typedef struct {
     double time;                     /* ... and is this */
 } Instance;
 
+/* The log categories every FMU built with pythonfmu declares (modelDescription.xml's
+ * LogCategories); each message reaches the host with one of them. */
+static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard",
+                                         "logStatusError", "logStatusFatal", "logAll"};
+
+/* `category` if it is a declared one, else the declared category of `status`. */
+static const char *declared_category(fmi2Status status, const char *category)
+{
+    if (category != NULL)
+        for (size_t i = 0; i < sizeof CATEGORIES / sizeof CATEGORIES[0]; i++)
+            if (strcmp(category, CATEGORIES[i]) == 0)
+                return CATEGORIES[i];
+    switch (status) {
+    case fmi2Warning: return "logStatusWarning";
+    case fmi2Discard: return "logStatusDiscard";
+    case fmi2Error: return "logStatusError";
+    case fmi2Fatal: return "logStatusFatal";
+    default: return "logAll";
+    }
+}
+
+/* Every message reaches the host here, and only here: with a declared category, as the
+ * "%s" argument of the host's printf-style logger (never as its format), and with each
+ * '#' written "##" (FMI 2.0 reserves '#' for value references such as #r12#). */
 static void emit(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
                  const char *category, const char *text)
 {
-    if (cb != NULL && cb->logger != NULL)
-        cb->logger(cb->componentEnvironment, name ? name : "", status,
-                   category ? category : "", "%s", text);
+    if (cb == NULL || cb->logger == NULL)
+        return;
+    const char *t = text ? text : "";
+    size_t n = strlen(t), hashes = 0;
+    for (size_t i = 0; i < n; i++)
+        hashes += t[i] == '#';
+    char stack[2048];
+    char *out = n + hashes < sizeof stack ? stack : malloc(n + hashes + 1);
+    if (out == NULL)
+        return;
+    size_t j = 0;
+    for (size_t i = 0; i < n; i++) {
+        out[j++] = t[i];
+        if (t[i] == '#')
+            out[j++] = '#';
+    }
+    out[j] = '\0';
+    cb->logger(cb->componentEnvironment, name ? name : "", status,
+               declared_category(status, category), "%s", out);
+    if (out != stack)
+        free(out);
 }
 
 static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
@@ -133,8 +175,7 @@ static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    emit(&in->host, in->name, status, status >= fmi2Error ? "logStatusError" : "logAll",
-         text);
+    emit(&in->host, in->name, status, NULL, text);
 }
 
 /* pythonfmu passes each message as the logger's format string. Show it as text: "%%"

@@ -1,0 +1,97 @@
+"""The loader (heli_fmu/fmu/loader/fmi2_loader.c) under hostile hosts and environments:
+a Python probe that never answers, a NULL GUID, short serialisation buffers, strings that
+are not UTF-8, a non-ASCII extraction path under the C locale, and what every log message
+looks like when it reaches the host ('#' escaped, a declared category)."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import pytest
+from fmu_helpers import extract_fmu, run_c_host
+
+from heli_fmu.fmu.loader import SOURCE
+
+PROBES = Path(__file__).resolve().parent / "probes"
+ERROR, FATAL = 3, 4
+#: the loader's bound on the Python probe, seconds (its documented constant)
+PROBE_TIMEOUT_S = int(re.search(r"#define PROBE_TIMEOUT_S (\d+)", SOURCE.read_text())[1])
+
+
+@pytest.fixture(scope="module")
+def calls(fmus, tmp_path_factory):
+    """tests/fmu/probes/loader_calls.py against the FMU, in a fresh process."""
+    out = tmp_path_factory.mktemp("loader_calls") / "r.json"
+    p = subprocess.run([sys.executable, str(PROBES / "loader_calls.py"), str(fmus["main"]),
+                        str(out)], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, (p.returncode, p.stderr[-3000:])      # the host survived
+    return json.loads(out.read_text())
+
+
+def messages(case, status=None):
+    return [m for s, _, m in case["log"] if status is None or s == status]
+
+
+def run_held(host, fmu, env, timeout):
+    """run_c_host with stdin a pipe that stays open (a probe that read the host's stdin
+    would wait for it); (exit status, stdout lines, stderr, seconds)."""
+    base = {"PATH": "/usr/bin:/bin", "HOME": os.environ.get("HOME", "/tmp")}
+    args = [str(host), str(fmu["dir"]), fmu["id"], fmu["guid"], "1", "1", "0.01"]
+    rfd, wfd = os.pipe()
+    t0 = time.monotonic()
+    try:
+        p = subprocess.run(["env", "-i", *(f"{k}={v}" for k, v in {**base, **env}.items()),
+                            *args], stdin=rfd, capture_output=True, text=True,
+                           timeout=timeout)
+    finally:
+        os.close(rfd)
+        os.close(wfd)
+    return p.returncode, p.stdout.splitlines(), p.stderr, time.monotonic() - t0
+
+
+def gone(pid: int, within: float = 3.0) -> bool:
+    """The process is gone (or a zombie) within `within` seconds."""
+    end = time.monotonic() + within
+    while time.monotonic() < end:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except (FileNotFoundError, ProcessLookupError):
+            return True
+        if state in ("Z", "X"):
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def test_hash_signs_reach_the_host_as_double_hashes(calls):
+    """FMI 2.0 reserves '#' in messages for value references (#r12#); a literal '#' is
+    written '##'. The helicopter name 'bo#106' is logged twice (when set, and in the
+    Fatal at initialisation)."""
+    r = calls["hash"]
+    assert r["set"] is None and r["exit_init"] == FATAL
+    named = [m for m in messages(r) if "bo##106" in m]
+    assert len(named) == 2, r["log"]
+    for m in messages(r):
+        assert "#" not in m.replace("##", ""), m
+
+
+def test_every_message_carries_a_declared_category(calls, fmus):
+    """pythonfmu logs its Fatal messages with no category; the loader gives each message
+    one of the FMU's LogCategories, the status's own where the message had none."""
+    with zipfile.ZipFile(fmus["main"]) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    declared = {c.get("name") for c in root.iter("Category")}
+    assert {"logStatusError", "logStatusFatal", "logAll"} <= declared
+    seen = [(s, cat) for case in calls.values() for s, cat, _ in case["log"]]
+    assert {cat for _, cat in seen} <= declared, seen
+    fatal = [cat for s, cat in seen if s == "FATAL"]
+    assert len(fatal) >= 2 and set(fatal) == {"logStatusFatal"}, seen
