@@ -72,6 +72,36 @@ def gone(pid: int, within: float = 3.0) -> bool:
     return False
 
 
+def test_serializing_into_a_short_buffer_is_an_error(calls):
+    """pythonfmu copies as many bytes as the host says its buffer has: a short buffer
+    got a truncated state and fmi2OK. Now fmi2Error with a log line; a buffer of the
+    right size or larger gets the whole state and nothing past it."""
+    r = calls["serialize"]
+    assert r["half"] == ERROR and r["one_short"] == ERROR
+    assert r["exact"] is None and r["larger"] is None and r["step_after"] is None
+    errors = messages(r, "ERROR")
+    assert len(errors) == 2, r["log"]
+    assert (f"fmi2SerializeFMUstate: the buffer holds {r['size'] // 2} bytes, the state "
+            f"needs {r['size']}") in errors[0]
+    for label in ("exact", "larger"):
+        assert json.loads(r[f"{label}_bytes"])["sim"] is not None      # a whole state
+    assert r["larger_tail"] == [0] * 100                    # nothing written past it
+
+
+def test_a_string_that_is_not_utf8_is_an_error_and_the_instance_lives(calls):
+    """pythonfmu cannot decode it and made the call Fatal (the instance lost); now each
+    is fmi2Error with the offending byte, and a good value afterwards is set."""
+    r = calls["strings"]
+    for label in ("latin1", "lone_continuation", "surrogate", "overlong", "null"):
+        assert r[label] == ERROR, (label, r["log"])
+    assert r["utf8"] is None and r["read_back"] == "bo105"
+    errors = messages(r, "ERROR")
+    assert "fmi2SetString: the value for value reference" in errors[0]
+    assert "is not UTF-8 text (byte 0xe9 at offset 2); nothing was set" in errors[0]
+    assert "is NULL; nothing was set" in errors[4]
+    assert not messages(r, "FATAL")
+
+
 def test_hash_signs_reach_the_host_as_double_hashes(calls):
     """FMI 2.0 reserves '#' in messages for value references (#r12#); a literal '#' is
     written '##'. The helicopter name 'bo#106' is logged twice (when set, and in the
@@ -95,3 +125,14 @@ def test_every_message_carries_a_declared_category(calls, fmus):
     assert {cat for _, cat in seen} <= declared, seen
     fatal = [cat for s, cat in seen if s == "FATAL"]
     assert len(fatal) >= 2 and set(fatal) == {"logStatusFatal"}, seen
+
+
+def test_null_guid_without_a_model_description_is_a_null_instance(c_host, fmus, tmp_path):
+    """A NULL GUID, and modelDescription.xml unreadable: the loader used to strdup(NULL)
+    (a segfault of the host)."""
+    fmu = extract_fmu(fmus["main"], tmp_path / "fmu")
+    (fmu["dir"] / "modelDescription.xml").unlink()
+    code, out, err = run_c_host(c_host, {**fmu, "guid": "NULL"})
+    assert code == 0 and err == "", (code, out, err)
+    assert "INSTANTIATE_NULL 0" in out
+    assert any(line.startswith("LOG 3 ") and "the GUID is NULL" in line for line in out), out

@@ -786,12 +786,15 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
         emit(functions, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
-    if (read_guid(resources, guid, sizeof guid) &&
-        (fmuGUID == NULL || strcmp(guid, fmuGUID) != 0)) {
+    if (fmuGUID == NULL) {
+        emit(functions, name, fmi2Error, NULL, "fmi2Instantiate: the GUID is NULL (pass "
+             "the guid attribute of the FMU's modelDescription.xml)");
+        return NULL;
+    }
+    if (read_guid(resources, guid, sizeof guid) && strcmp(guid, fmuGUID) != 0) {
         char text[1024];
         snprintf(text, sizeof text, "fmi2Instantiate: GUID \"%.200s\" is not this FMU's "
-                 "(\"%s\"): the host read another model description", fmuGUID ? fmuGUID : "",
-                 guid);
+                 "(\"%s\"): the host read another model description", fmuGUID, guid);
         emit(functions, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
@@ -1047,7 +1050,69 @@ GETSET(fmi2GetString, GetString, fmi2String)
 GETSET(fmi2SetReal, SetReal, const fmi2Real)
 GETSET(fmi2SetInteger, SetInteger, const fmi2Integer)
 GETSET(fmi2SetBoolean, SetBoolean, const fmi2Boolean)
-GETSET(fmi2SetString, SetString, const fmi2String)
+
+/* Offset of the first byte of `t` that does not start or continue a UTF-8 sequence as
+ * Python's strict decoder reads it (no overlong forms, no surrogates, at most
+ * U+10FFFF), or -1 when all of `t` is UTF-8. */
+static long utf8_problem(const char *t)
+{
+    const unsigned char *u = (const unsigned char *)t;
+    for (long i = 0; u[i] != 0;) {
+        unsigned char c = u[i];
+        int extra;
+        unsigned lo = 0x80, hi = 0xBF;       /* range of the byte after the first */
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            extra = 1;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            extra = 2;
+            if (c == 0xE0) lo = 0xA0;        /* overlong */
+            if (c == 0xED) hi = 0x9F;        /* surrogates */
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            extra = 3;
+            if (c == 0xF0) lo = 0x90;        /* overlong */
+            if (c == 0xF4) hi = 0x8F;        /* beyond U+10FFFF */
+        } else {
+            return i;
+        }
+        for (int k = 1; k <= extra; k++) {
+            unsigned b = u[i + k];
+            if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF))
+                return i;
+        }
+        i += extra + 1;
+    }
+    return -1;
+}
+
+/* pythonfmu turns a NULL or non-UTF-8 string into a Python exception (fmi2Fatal, the
+ * instance lost): refused here with fmi2Error, nothing set. */
+EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                const fmi2String values[])
+{
+    INSTANCE("fmi2SetString");
+    if (n > 0 && (vr == NULL || values == NULL)) {
+        logf_(in, fmi2Error, "fmi2SetString: %zu value references but a NULL array", n);
+        return fmi2Error;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (values[i] == NULL) {
+            logf_(in, fmi2Error, "fmi2SetString: the value for value reference %u is NULL; "
+                  "nothing was set", vr[i]);
+            return fmi2Error;
+        }
+        long bad = utf8_problem(values[i]);
+        if (bad >= 0) {
+            logf_(in, fmi2Error, "fmi2SetString: the value for value reference %u is not "
+                  "UTF-8 text (byte 0x%02x at offset %ld); nothing was set", vr[i],
+                  (unsigned char)values[i][bad], bad);
+            return fmi2Error;
+        }
+    }
+    return track(in, inner.SetString(in->c, vr, n, values));
+}
 
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
@@ -1104,7 +1169,18 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state,
     INSTANCE("fmi2SerializeFMUstate");
     if (state == NULL || bytes == NULL)
         return fmi2Error;
-    return track(in, inner.SerializeFMUstate(in->c, state, bytes, size));
+    /* pythonfmu copies `size` bytes whatever the state's length: a short buffer would
+     * hold a truncated state, a long one bytes read past the state's end */
+    size_t need = 0;
+    fmi2Status s = track(in, inner.SerializedFMUstateSize(in->c, state, &need));
+    if (s > fmi2Warning)
+        return s;
+    if (size < need) {
+        logf_(in, fmi2Error, "fmi2SerializeFMUstate: the buffer holds %zu bytes, the state "
+              "needs %zu (ask fmi2SerializedFMUstateSize); nothing was written", size, need);
+        return fmi2Error;
+    }
+    return track(in, inner.SerializeFMUstate(in->c, state, bytes, need));
 }
 
 EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[],

@@ -4,8 +4,9 @@
  *
  *   c_host UNZIPDIR MODEL_ID GUID INSTANCES STEPS H [--uri=URI] [--set=VR:VALUE@N] NAME=VR ...
  *
- * --uri replaces the resource location (default file://UNZIPDIR/resources); --set sets the
- * Real VR to VALUE before step N (repeatable, at most 8).
+ * GUID NULL passes a NULL GUID. --uri replaces the resource location (default
+ * file://UNZIPDIR/resources); --set sets the Real VR to VALUE before step N (repeatable,
+ * at most 8).
  * Prints every log message as "LOG <status> <message>", then for each instance and each
  * NAME=VR one line "VALUE <instance> <name> <value %.17g>". A call that does not return
  * fmi2OK prints "FAIL <call> <status>" and the host stops using that instance. A NULL
@@ -48,7 +49,8 @@ int main(int argc, char **argv)
                         "[--uri=URI] NAME=VR ...\n");
         return 2;
     }
-    const char *dir = argv[1], *id = argv[2], *guid = argv[3];
+    const char *dir = argv[1], *id = argv[2];
+    const char *guid = strcmp(argv[3], "NULL") == 0 ? NULL : argv[3];
     int instances = atoi(argv[4]), steps = atoi(argv[5]);
     double h = atof(argv[6]);
     char uri[8192], lib[8192];
