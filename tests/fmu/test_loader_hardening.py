@@ -136,3 +136,44 @@ def test_null_guid_without_a_model_description_is_a_null_instance(c_host, fmus, 
     assert code == 0 and err == "", (code, out, err)
     assert "INSTANTIATE_NULL 0" in out
     assert any(line.startswith("LOG 3 ") and "the GUID is NULL" in line for line in out), out
+
+
+def test_a_python_that_does_not_answer_is_stopped(c_host, fmus, tmp_path, kind):
+    """HELI_FMU_PYTHON names a program that sleeps, that exits leaving a child holding its
+    stdout, or that reads stdin (cat): fmi2Instantiate returns NULL with one log line
+    within the probe's bound, and nothing the probe started is left running."""
+    fmu = extract_fmu(fmus["main"], tmp_path / "fmu")
+    pids = tmp_path / "pids"
+    body = {"sleeps": "echo $$ > {p}\nexec sleep 600\n",
+            "background_child": "(sleep 600; echo late) &\necho $! > {p}\nexit 0\n",
+            "reads_stdin": "echo $$ > {p}\nexec cat\n"}[kind]
+    script = tmp_path / "python"
+    script.write_text("#!/bin/sh\n" + body.format(p=pids))
+    script.chmod(0o755)
+    code, out, err, took = run_held(c_host, fmu, {"HELI_FMU_PYTHON": str(script)},
+                                    timeout=PROBE_TIMEOUT_S + 60)
+    assert code == 0 and err == "", (code, out, err)
+    assert "INSTANTIATE_NULL 0" in out
+    logs = [line for line in out if line.startswith("LOG 3 ")]
+    assert len(logs) == 1, out
+    if kind == "sleeps":
+        assert f"{script} did not answer within {PROBE_TIMEOUT_S} s" in logs[0]
+        assert PROBE_TIMEOUT_S - 0.5 <= took <= PROBE_TIMEOUT_S + 3, took
+    else:
+        assert "answered the version probe with no output, no version" in logs[0]
+        assert took <= 3, took
+    assert gone(int(pids.read_text())), "the probe's process (group) was left running"
+
+
+def test_a_program_that_prints_nothing_is_not_a_python_of_no_version(c_host, fmus, tmp_path):
+    """/bin/true answered nothing: the message says so (was: `is Python , the FMU needs
+    Python 3.11`)."""
+    fmu = extract_fmu(fmus["main"], tmp_path / "fmu")
+    true = shutil.which("true")
+    code, out, err = run_c_host(c_host, fmu, env={"HELI_FMU_PYTHON": true})
+    assert code == 0 and err == "" and "INSTANTIATE_NULL 0" in out
+    logs = [line for line in out if line.startswith("LOG 3 ")]
+    assert len(logs) == 1, out
+    assert f"{true} does not run as Python 3 (it answered the version probe with no " \
+           "output, no version)" in logs[0]
+    assert "is Python ," not in logs[0]

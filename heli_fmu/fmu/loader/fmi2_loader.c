@@ -37,6 +37,8 @@
 #include <elf.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <limits.h>
 #include <link.h>
 #include <math.h>
@@ -49,6 +51,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 #include <wchar.h>
 
@@ -63,6 +66,9 @@ extern char **environ;
 #define EXPORT __attribute__((visibility("default")))
 #define INNER_LIBRARY "pythonfmu-export.so"
 #define PYTHON_INFO "heli_fmu_python.txt"
+/* How long the Python probe may take (seconds) before it is stopped and fmi2Instantiate
+ * returns NULL; a real interpreter answers in well under one. */
+#define PROBE_TIMEOUT_S 5
 
 /* ------------------------------------------------------- pythonfmu's functions */
 static struct {
@@ -378,6 +384,38 @@ static const char *PROBE =
     "missing = [m for m in sys.argv[1:] if importlib.util.find_spec(m) is None]\n"
     "print('%d.%d' % sys.version_info[:2]); print(lib); print(' '.join(missing))\n";
 
+/* 1 if the probe has exited (*status: its exit status, 128 + the signal that killed it,
+ * or -1 if unknown), 0 while it runs; it is not reaped here. */
+static int probe_exited(pid_t pid, int *status)
+{
+    siginfo_t info;
+    memset(&info, 0, sizeof info);
+    /* WNOWAIT: the exited probe stays a zombie, so its process group id cannot be reused
+     * before the group is killed */
+    if (waitid(P_PID, (id_t)pid, &info, WEXITED | WNOHANG | WNOWAIT) != 0) {
+        if (errno == EINTR)
+            return 0;
+        *status = -1;                /* ECHILD: the host reaps its children itself */
+        return 1;
+    }
+    if (info.si_pid == 0)
+        return 0;
+    *status = info.si_code == CLD_EXITED ? info.si_status : 128 + info.si_status;
+    return 1;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Run the probe script in `python` (stdin /dev/null, stderr discarded, in a process
+ * group of its own) for at most PROBE_TIMEOUT_S seconds; fills version, libpython path
+ * and the missing modules. Whatever happens, the probe's process group is killed and the
+ * probe reaped before this returns (a background child it left holding the pipe does
+ * not keep the loader waiting). */
 static int run_probe(const char *python, const char *modules, char *version, char *lib,
                      char *missing, size_t size, char *why, size_t why_size)
 {
@@ -385,6 +423,8 @@ static int run_probe(const char *python, const char *modules, char *version, cha
     char mods[1024];
     int argc = 0;
     argv[argc++] = (char *)python;
+    argv[argc++] = "-X";                /* paths printed as UTF-8 under any locale */
+    argv[argc++] = "utf8";
     argv[argc++] = "-c";
     argv[argc++] = (char *)PROBE;
     snprintf(mods, sizeof mods, "%s", modules);
@@ -393,41 +433,87 @@ static int run_probe(const char *python, const char *modules, char *version, cha
     argv[argc] = NULL;
 
     int out[2];
-    if (pipe(out) != 0) {
+    if (pipe2(out, O_CLOEXEC) != 0) {
         snprintf(why, why_size, "cannot create a pipe to run %s: %s", python, strerror(errno));
         return 0;
     }
     posix_spawn_file_actions_t fa;
+    posix_spawnattr_t attr;
     posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&fa, out[1], 1);
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
     pid_t pid;
-    int rc = posix_spawn(&pid, python, &fa, NULL, argv, environ);
+    int rc = posix_spawn(&pid, python, &fa, &attr, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
     close(out[1]);
     if (rc != 0) {
         close(out[0]);
         snprintf(why, why_size, "cannot run %s: %s", python, strerror(rc));
         return 0;
     }
+    fcntl(out[0], F_SETFL, O_NONBLOCK);
     char buf[3 * PATH_MAX];
     size_t n = 0;
-    ssize_t r;
-    while ((r = read(out[0], buf + n, sizeof buf - 1 - n)) > 0 && n < sizeof buf - 1)
-        n += (size_t)r;
-    close(out[0]);
-    buf[n] = '\0';
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    int status = -1, exited = 0, eof = 0;
+    double deadline = now_s() + PROBE_TIMEOUT_S;
+    for (;;) {
+        for (;;) {                      /* take what the pipe holds (beyond buf: dropped) */
+            char chunk[4096];
+            ssize_t r = read(out[0], chunk, sizeof chunk);
+            if (r > 0) {
+                size_t k = (size_t)r < sizeof buf - 1 - n ? (size_t)r : sizeof buf - 1 - n;
+                memcpy(buf + n, chunk, k);
+                n += k;
+                continue;
+            }
+            if (r == 0)
+                eof = 1;
+            else if (errno == EINTR)
+                continue;
+            break;
+        }
+        if (eof || exited)
+            break;
+        exited = probe_exited(pid, &status);
+        if (exited)
+            continue;                   /* one more read: what it wrote before exiting */
+        double left = deadline - now_s();
+        if (left <= 0)
+            break;
+        struct pollfd pfd = {out[0], POLLIN, 0};
+        int ms = (int)(left * 1000.0) + 1;
+        poll(&pfd, 1, ms < 50 ? ms : 50);   /* wakes at least every 50 ms to see an exit */
     }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    while (!exited && now_s() < deadline) {     /* EOF seen: wait for the exit status */
+        exited = probe_exited(pid, &status);
+        if (!exited) {
+            struct timespec pause = {0, 10 * 1000 * 1000};
+            nanosleep(&pause, NULL);
+        }
+    }
+    close(out[0]);
+    kill(-pid, SIGKILL);                /* the probe's group: the probe and its children */
+    while (waitpid(pid, NULL, 0) < 0 && errno == EINTR) {
+    }
+    buf[n] = '\0';
+    if (!exited) {
+        snprintf(why, why_size, "%s did not answer within %d s (the version probe `%s -c "
+                 "...` was stopped)", python, PROBE_TIMEOUT_S, python);
+        return 0;
+    }
+    if (status != 0 && status != -1) {
         snprintf(why, why_size, "%s does not run as Python 3 (probe exit status %d)", python,
-                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+                 status);
         return 0;
     }
     char *lines[3] = {"", "", ""};
-    char *save = NULL, *s = buf;
+    char *s = buf;
+    int got = 0;
     for (int i = 0; i < 3; i++) {
         char *nl = strchr(s, '\n');
         if (nl == NULL)
@@ -435,8 +521,20 @@ static int run_probe(const char *python, const char *modules, char *version, cha
         *nl = '\0';
         lines[i] = s;
         s = nl + 1;
+        got++;
     }
-    (void)save;
+    int v1, v2;
+    char tail;
+    if (got < 3 || sscanf(lines[0], "%d.%d%c", &v1, &v2, &tail) != 2) {
+        if (n == 0)
+            snprintf(why, why_size, "%s does not run as Python 3 (it answered the version "
+                     "probe with no output, no version)", python);
+        else
+            snprintf(why, why_size, "%s does not run as Python 3 (it answered the version "
+                     "probe with \"%.60s\", not a version and two more lines)", python,
+                     lines[0][0] ? lines[0] : buf);
+        return 0;
+    }
     snprintf(version, size, "%s", lines[0]);
     snprintf(lib, size, "%s", lines[1]);
     snprintf(missing, size, "%s", lines[2]);
