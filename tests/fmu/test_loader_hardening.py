@@ -138,6 +138,20 @@ def test_null_guid_without_a_model_description_is_a_null_instance(c_host, fmus, 
     assert any(line.startswith("LOG 3 ") and "the GUID is NULL" in line for line in out), out
 
 
+def test_utf8_extraction_path_under_the_c_locale(c_host, fmus, tmp_path):
+    """An FMU unpacked to a folder with a non-ASCII name, a host under the C locale (no
+    LANG, LC_ALL=C): the embedded Python runs in UTF-8 mode and finds its resources."""
+    odd = tmp_path / "odd é ü"
+    fmu = extract_fmu(fmus["main"], odd)
+    code, out, err = run_c_host(c_host, fmu, steps=3, extra=[f"q={fmu['vr']['q']}"],
+                                env={"LC_ALL": "C"})
+    assert code == 0 and err == "", (out, err)
+    assert not [line for line in out if "Error" in line or line.startswith(
+        ("FAIL", "INSTANTIATE_NULL"))], out
+    assert any(line.startswith("VALUE 0 q ") for line in out), out
+
+
+@pytest.mark.parametrize("kind", ["sleeps", "background_child", "reads_stdin"])
 def test_a_python_that_does_not_answer_is_stopped(c_host, fmus, tmp_path, kind):
     """HELI_FMU_PYTHON names a program that sleeps, that exits leaving a child holding its
     stdout, or that reads stdin (cat): fmi2Instantiate returns NULL with one log line

@@ -628,13 +628,20 @@ static int ensure_python(const char *resources)
         py_ptr_void save = h ? (py_ptr_void)dlsym(h, "PyEval_SaveThread") : NULL;
         py_decode decode = h ? (py_decode)dlsym(h, "Py_DecodeLocale") : NULL;
         py_int_void is_init = h ? (py_int_void)dlsym(h, "Py_IsInitialized") : NULL;
-        if (!set_program || !init || !save || !decode || !is_init) {
+        int *utf8_mode = h ? (int *)dlsym(h, "Py_UTF8Mode") : NULL;
+        if (!set_program || !init || !save || !decode || !is_init || !utf8_mode) {
             snprintf(python_error, sizeof python_error, "cannot load %s (%s): %s", lib, rule,
                      h ? "Python C-API functions missing" : dlerror());
         } else {
             /* The program name is the executable's path, so Python finds its prefix and a
              * virtual environment's pyvenv.cfg as that executable would. It must stay
              * valid while the interpreter lives: never freed. */
+            /* Python's UTF-8 mode (PEP 540, as -X utf8): file names, sys.path and the
+             * standard streams are UTF-8 whatever the host's locale. The embedded
+             * interpreter does not turn it on by itself under the C locale, as the
+             * python executable does, and then cannot encode a non-ASCII resource
+             * path. Read by Py_InitializeEx (and by Py_DecodeLocale below). */
+            *utf8_mode = 1;
             wchar_t *program = decode(python, NULL);
             if (program != NULL)
                 set_program(program);
