@@ -62,7 +62,9 @@ def test_c_host_runs_the_fmu_and_exits_cleanly(c_host, fmus, native, tmp_path, v
 
 def test_missing_requirement_is_one_log_line_and_a_null_instance(c_host, fmus, tmp_path):
     """HELI_FMU_PYTHON names an interpreter without numpy: instantiate returns NULL and
-    logs which requirements are missing and the command that installs them."""
+    logs which requirements are missing and how to install them: into a virtual
+    environment named by HELI_FMU_PYTHON (PEP 668 systems refuse pip into their own
+    Python), not with pip into the interpreter it found."""
     bare = tmp_path / "bare"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(bare)], check=True)
     fmu = extract(fmus["main"], tmp_path / "fmu")
@@ -73,7 +75,10 @@ def test_missing_requirement_is_one_log_line_and_a_null_instance(c_host, fmus, t
     logs = [line for line in out if line.startswith("LOG 3 ")]
     assert len(logs) == 1, out
     assert "lacks the FMU's requirements (numpy scipy numba)" in logs[0]
-    assert "-m pip install" in logs[0] and "numpy>=" in logs[0]
+    python = bare / "bin" / "python"
+    assert f"{python} -m venv DIR && DIR/bin/python -m pip install 'numpy>=" in logs[0]
+    assert "set HELI_FMU_PYTHON=DIR/bin/python" in logs[0]
+    assert f"{python} -m pip install" not in logs[0]
 
 
 def test_python_that_is_not_there_is_reported(c_host, fmus, tmp_path):

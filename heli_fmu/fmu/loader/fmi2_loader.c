@@ -602,9 +602,10 @@ static int ensure_python(const char *resources)
     if (!pick_python(resources, python, sizeof python, rule, sizeof rule)) {
         snprintf(python_error, sizeof python_error,
                  "no Python %s found: HELI_FMU_PYTHON is unset, the interpreter recorded at "
-                 "build time is gone and there is no python3 on PATH; install Python %s and "
-                 "run: python%s -m pip install %s, then set HELI_FMU_PYTHON to it",
-                 want, want, want, install);
+                 "build time is gone and there is no python3 on PATH; install Python %s, "
+                 "make a virtual environment with the FMU's requirements (python%s -m venv "
+                 "DIR && DIR/bin/python -m pip install %s) and set HELI_FMU_PYTHON=DIR/bin/"
+                 "python", want, want, want, install);
     } else if (!run_probe(python, modules, version, lib, missing, sizeof version, why,
                           sizeof why)) {
         snprintf(python_error, sizeof python_error, "Python from %s: %s", rule, why);
@@ -614,8 +615,10 @@ static int ensure_python(const char *resources)
                  "to a Python %s executable", python, rule, version, want, want);
     } else if (missing[0] != '\0') {
         snprintf(python_error, sizeof python_error,
-                 "%s (from %s) lacks the FMU's requirements (%s): run %s -m pip install %s",
-                 python, rule, missing, python, install);
+                 "%s (from %s) lacks the FMU's requirements (%s): make a virtual "
+                 "environment with them (%s -m venv DIR && DIR/bin/python -m pip install %s) "
+                 "and set HELI_FMU_PYTHON=DIR/bin/python", python, rule, missing, python,
+                 install);
     } else if (lib[0] == '\0') {
         snprintf(python_error, sizeof python_error,
                  "%s (from %s) has no shared libpython%s (built without --enable-shared): "
