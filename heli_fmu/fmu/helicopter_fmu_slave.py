@@ -117,11 +117,21 @@ _ORIGIN = _locate_heli_fmu()
 
 from heli_fmu.fmu.slave import HelicopterAdapter  # noqa: E402
 
+if globals() is locals():
+    class Helicopter(HelicopterAdapter):
+        """The FMU model class (modelName and modelIdentifier ``Helicopter``)."""
 
-class Helicopter(HelicopterAdapter):
-    """The FMU model class (modelName and modelIdentifier ``Helicopter``)."""
-
-    package_origin = _ORIGIN
+        package_origin = _ORIGIN
+else:
+    # findClass's re-execution. It takes a list of the MRO of every class it finds in
+    # these locals, and the repr of each class in it, and never releases them: a class
+    # made here would never be freed (about 3 kB per fmi2Instantiate). Give it the one
+    # class it looks for, the module's own, and no other class.
+    Helicopter = globals()["Helicopter"]
+    del Path, HelicopterAdapter
+    # pythonfmu inserts the resources folder at the front of sys.path at every
+    # fmi2Instantiate: keep that first entry only, so sys.path does not grow
+    sys.path[1:] = [p for p in sys.path[1:] if p != sys.path[0]]
 
 
 def heli_fmu_state_problem(state):

@@ -32,8 +32,9 @@ Two instances in one process are independent. Kept at module level, shared and n
 written by an instance: a small cache of built models (``HelicopterModel`` is read-only
 once built), keyed on the helicopter's name and the parameter values, the parameters of
 each shipped helicopter's file, so a reset or a new instance with the same
-parameters skips parsing the helicopter data again; and the output pickers of
-``get_real``, keyed on the value-reference list.
+parameters skips parsing the helicopter data again; the output pickers of
+``get_real``, keyed on the value-reference list; and one string object per distinct log
+text (pythonfmu 0.7.0 never frees a logged string, see ``_log``).
 """
 
 from __future__ import annotations
@@ -70,6 +71,9 @@ _MAX_PICKERS = 256
 _MODELS = ModelCache(8)
 #: shipped helicopter name -> its helicopter parameters (read once, never modified)
 _BASES: dict = {}
+#: log message text -> the one string object logged for it (see HelicopterAdapter._log)
+_MESSAGES: dict = {}
+_MAX_MESSAGES = 1024
 
 
 def _base_parameters(name) -> dict | None:
@@ -270,7 +274,15 @@ class HelicopterAdapter(Fmi2Slave):
 
     def _log(self, msg: str, status=Fmi2Status.ok, category=None) -> None:
         # the FMI logger callback takes a printf format string: escape '%'
-        self.log(str(msg).replace("%", "%%"), status=status, category=category)
+        text = str(msg).replace("%", "%%")
+        # pythonfmu 0.7.0 takes a reference to each message's text as it hands it to the
+        # host and never releases it, so no logged string is ever freed: a text logged
+        # before is logged as the same string object (the first _MAX_MESSAGES texts), and
+        # an instance that logs what the last one logged costs nothing more
+        known = _MESSAGES.get(text)
+        if known is None and len(_MESSAGES) < _MAX_MESSAGES:
+            _MESSAGES[text] = known = text
+        self.log(known or text, status=status, category=category)
 
     # ---------------------------------------------------------------- setters
     def _set_input(self, name: str, value) -> None:

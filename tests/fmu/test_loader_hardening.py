@@ -191,3 +191,33 @@ def test_a_program_that_prints_nothing_is_not_a_python_of_no_version(c_host, fmu
     assert f"{true} does not run as Python 3 (it answered the version probe with no " \
            "output, no version)" in logs[0]
     assert "is Python ," not in logs[0]
+
+
+@pytest.mark.parametrize("cycles", [100, pytest.param(1000, marks=pytest.mark.slow)])
+def test_instance_lifecycles_do_not_grow_the_host(c_host, fmus, tmp_path, cycles):
+    """Instantiate, initialise, 10 steps, terminate, free, over and over in one C host.
+    pythonfmu kept every class its findClass saw in the slave script's re-execution, a
+    new sys.path entry per instance and every logged text: 56 Python blocks a cycle
+    stayed allocated after a full collection, and the resident size grew by about 9 kB
+    a cycle over 1000 cycles. Now fewer than 35 blocks (measured: 22, falling to 15 by
+    cycle 300; what pythonfmu still keeps per fmi2Instantiate, see docs/fmu.md), counted
+    from the fifth of the run on; over 1000 cycles (``-m slow``) the resident size grows
+    by less than 3 kB a cycle (measured: 0.8)."""
+    fmu = extract_fmu(fmus["main"], tmp_path / "fmu")
+    code, out, err = run_c_host(c_host, fmu, steps=10,
+                                extra=[f"--cycles={cycles}", f"q={fmu['vr']['q']}"])
+    assert code == 0 and err == "", (code, out[-20:], err)
+    assert not [line for line in out if line.startswith(("FAIL", "INSTANTIATE_NULL"))], out
+    assert len([line for line in out if line.startswith("VALUE 0 q ")]) == cycles
+
+    def series(label):
+        return {int(c): int(n) for _, c, n in (line.split() for line in out
+                                                if line.startswith(label + " "))}
+    blocks, rss = series("PYBLOCKS"), series("RSS")
+    first, last = cycles // 5, cycles
+    assert first in blocks and last in blocks and first in rss, out[-30:]
+    per_cycle = (blocks[last] - blocks[first]) / (last - first)
+    assert per_cycle < 35, (per_cycle, blocks)
+    if cycles >= 1000:
+        kb = (rss[last] - rss[first]) / (last - first)
+        assert kb < 3.0, (kb, rss)

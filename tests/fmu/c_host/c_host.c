@@ -2,17 +2,23 @@
  * binary, instantiate N instances, set up, initialise, step, read outputs, terminate,
  * free, dlclose, and return from main normally.
  *
- *   c_host UNZIPDIR MODEL_ID GUID INSTANCES STEPS H [--uri=URI] [--set=VR:VALUE@N] NAME=VR ...
+ *   c_host UNZIPDIR MODEL_ID GUID INSTANCES STEPS H [--uri=URI] [--set=VR:VALUE@N]
+ *          [--cycles=N] NAME=VR ...
  *
  * GUID NULL passes a NULL GUID. --uri replaces the resource location (default
  * file://UNZIPDIR/resources); --set sets the Real VR to VALUE before step N (repeatable,
- * at most 8).
+ * at most 8). --cycles repeats everything from instantiate to free N times (default 1)
+ * and prints "RSS <cycle> <resident kB>" after the first cycle and after every tenth of
+ * them, and at the same points "PYBLOCKS <cycle> <n>", the Python object allocator's
+ * blocks in use after a full garbage collection (sys.getallocatedblocks(), run in the
+ * FMU's interpreter); log messages are printed in the first cycle only.
  * Prints every log message as "LOG <status> <message>", then for each instance and each
  * NAME=VR one line "VALUE <instance> <name> <value %.17g>". A call that does not return
  * fmi2OK prints "FAIL <call> <status>" and the host stops using that instance. A NULL
  * from fmi2Instantiate prints "INSTANTIATE_NULL <instance>". The exit status is 0 when
  * the host itself worked (whatever the FMU answered), 2 on a usage or dlopen error.
  */
+#define _GNU_SOURCE                 /* RTLD_DEFAULT */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -22,6 +28,39 @@
 /* the FMI 2.0.1 standard's types (heli_fmu/fmu/loader/third_party/fmi2) */
 #include "fmi2FunctionTypes.h"
 
+static int quiet;                   /* no LOG lines (cycles after the first) */
+
+static long resident_kb(void)
+{
+    long pages = 0, rss = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (f != NULL) {
+        if (fscanf(f, "%ld %ld", &pages, &rss) != 2)
+            rss = 0;
+        fclose(f);
+    }
+    return rss * 4;
+}
+
+/* sys.getallocatedblocks() after gc.collect() in the interpreter the FMU started, as a
+ * "PYBLOCKS <cycle> <n>" line; nothing if no Python is loaded. */
+static void python_blocks(int cycle)
+{
+    int (*ensure)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "PyGILState_Ensure");
+    void (*release)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "PyGILState_Release");
+    int (*run)(const char *) = (int (*)(const char *))dlsym(RTLD_DEFAULT,
+                                                            "PyRun_SimpleString");
+    char code[256];
+    if (!ensure || !release || !run)
+        return;
+    snprintf(code, sizeof code, "import gc, os, sys\ngc.collect()\n"
+             "os.write(1, b'PYBLOCKS %d %%d\\n' %% sys.getallocatedblocks())\n", cycle);
+    fflush(stdout);
+    int gil = ensure();
+    run(code);
+    release(gil);
+}
+
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)
 {
@@ -29,6 +68,8 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     va_list ap;
     (void)env;
     (void)category;
+    if (quiet)
+        return;
     va_start(ap, message);
     vsnprintf(text, sizeof text, message, ap);
     va_end(ap);
@@ -60,8 +101,14 @@ int main(int argc, char **argv)
     size_t nvars = 0;
     fmi2ValueReference set_vr[8];
     double set_value[8];
-    int set_step[8], nsets = 0;
+    int set_step[8], nsets = 0, cycles = 1;
     for (int i = 7; i < argc; i++) {
+        if (strncmp(argv[i], "--cycles=", 9) == 0) {
+            cycles = atoi(argv[i] + 9);
+            if (cycles < 1)
+                return 2;
+            continue;
+        }
         if (strncmp(argv[i], "--uri=", 6) == 0) {
             snprintf(uri, sizeof uri, "%s", argv[i] + 6);
             continue;
@@ -104,8 +151,10 @@ int main(int argc, char **argv)
         return 2;
     }
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    for (int cycle = 1; cycle <= cycles; cycle++) {
     fmi2Component c[MAX_INSTANCES] = {0};
     int ok[MAX_INSTANCES] = {0};
+    quiet = cycle > 1;
     for (int k = 0; k < instances; k++) {
         char name[32];
         snprintf(name, sizeof name, "inst%d", k);
@@ -161,6 +210,12 @@ int main(int argc, char **argv)
                 printf("FAIL fmi2Terminate %d\n", s);
         }
         free_instance(c[k]);
+    }
+    if (cycles > 1 && (cycle == 1 || cycle % (cycles / 10 > 0 ? cycles / 10 : 1) == 0))
+    {
+        printf("RSS %d %ld\n", cycle, resident_kb());
+        python_blocks(cycle);
+    }
     }
     fflush(stdout);
     dlclose(h_lib);
