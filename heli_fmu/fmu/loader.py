@@ -13,9 +13,11 @@ Python discovery, at the first fmi2Instantiate of a process that runs no Python 
    if it still exists;
 3. else ``python3`` on ``PATH`` (``/usr/bin:/bin`` when PATH is unset).
 
-The chosen executable must be the Python version that built the FMU and have the FMU's
-requirements (``resources/requirements.txt``); otherwise instantiate returns NULL and logs
-one line naming what is missing and the command that installs it.
+The chosen executable must answer the loader's probe within a few seconds, be the Python
+version that built the FMU and have the FMU's requirements
+(``resources/requirements.txt``); otherwise instantiate returns NULL and logs one line
+naming what is missing and how to install it (a virtual environment named by
+``HELI_FMU_PYTHON``).
 
 ``install(fmu, ...)`` rewrites a built FMU with the loader. Without a C compiler the FMU
 keeps pythonfmu's binary (C hosts then need the environment set-up pythonfmu needs), and

@@ -11,21 +11,25 @@
  *      build time (resources/heli_fmu_python.txt) if it still exists, else python3 on
  *      PATH (or /usr/bin:/bin when PATH is unset);
  *   3. runs it once to check its version and that the FMU's requirements import, and to
- *      find its shared libpython;
+ *      find its shared libpython: stdin /dev/null, in a process group of its own that
+ *      is killed afterwards, for at most PROBE_TIMEOUT_S seconds;
  *   4. loads libpython with global symbols and starts the interpreter as that executable
- *      would (so a virtual environment's site-packages are on sys.path), without signal
- *      handlers, and releases the GIL. The interpreter is never finalised: a process
- *      cannot unload Python safely, and the operating system reclaims it at exit.
+ *      would (so a virtual environment's site-packages are on sys.path), in UTF-8 mode
+ *      (file names are UTF-8 under any locale), without signal handlers, and releases
+ *      the GIL. The interpreter is never finalised: a process cannot unload Python
+ *      safely, and the operating system reclaims it at exit.
  *
  * Then it forwards every fmi2 call to pythonfmu's library, with guards where pythonfmu
  * would crash the host or accept what the standard forbids:
  *   - the resource location is parsed as a file URI (file:///p, file:/p,
  *     file://localhost/p, %XX escapes) and checked before pythonfmu sees it;
- *   - messages reach the host's printf-style logger as "%s" arguments, never as formats;
+ *   - messages reach the host's printf-style logger as "%s" arguments, never as formats,
+ *     with '#' written "##" and one of the FMU's declared log categories;
  *   - after a Fatal only fmi2FreeInstance reaches pythonfmu;
  *   - calls out of order (a step before initialisation or after terminate), a wrong GUID,
- *     setupExperiment with a non-finite start or stop < start, and a communication point
- *     other than the end of the previous step return fmi2Error with a log line.
+ *     setupExperiment with a non-finite start or stop < start, a communication point
+ *     other than the end of the previous step, a NULL or non-UTF-8 string and a
+ *     serialisation buffer shorter than the state return fmi2Error with a log line.
  * Anything that fails in instantiate returns NULL with one log line saying what is wrong.
  *
  * Plain C99 + POSIX and the FMI 2.0 standard's headers (third_party/fmi2/); no Python
