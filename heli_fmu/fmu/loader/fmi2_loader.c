@@ -636,7 +636,7 @@ static int ensure_python(const char *resources)
         py_decode decode = h ? (py_decode)dlsym(h, "Py_DecodeLocale") : NULL;
         py_int_void is_init = h ? (py_int_void)dlsym(h, "Py_IsInitialized") : NULL;
         int *utf8_mode = h ? (int *)dlsym(h, "Py_UTF8Mode") : NULL;
-        if (!set_program || !init || !save || !decode || !is_init || !utf8_mode) {
+        if (!set_program || !init || !save || !decode || !is_init) {
             snprintf(python_error, sizeof python_error, "cannot load %s (%s): %s", lib, rule,
                      h ? "Python C-API functions missing" : dlerror());
         } else {
@@ -647,8 +647,10 @@ static int ensure_python(const char *resources)
              * standard streams are UTF-8 whatever the host's locale. The embedded
              * interpreter does not turn it on by itself under the C locale, as the
              * python executable does, and then cannot encode a non-ASCII resource
-             * path. Read by Py_InitializeEx (and by Py_DecodeLocale below). */
-            *utf8_mode = 1;
+             * path. Read by Py_InitializeEx (and by Py_DecodeLocale below); a legacy
+             * global that Python 3.11 has, so optional. */
+            if (utf8_mode != NULL)
+                *utf8_mode = 1;
             wchar_t *program = decode(python, NULL);
             if (program != NULL)
                 set_program(program);
