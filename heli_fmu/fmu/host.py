@@ -75,13 +75,16 @@ class FMUHost:
         self.variables = {v.name: v for v in self.md.modelVariables}
         self.vr = {name: v.valueReference for name, v in self.variables.items()}
         self.log: list[tuple[str, str]] = []
+        self.categories: list[tuple[str, str]] = []     # (status, category) of each message
         self.time = 0.0
 
-        def logger(_env, _name, status, _category, message):
-            text = message.decode("utf-8", "replace") if isinstance(message, bytes) \
-                else str(message)
-            self.log.append((STATUS[status] if 0 <= status < len(STATUS) else str(status),
-                             text))
+        def text(b) -> str:
+            return b.decode("utf-8", "replace") if isinstance(b, bytes) else str(b or "")
+
+        def logger(_env, _name, status, category, message):
+            label = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+            self.log.append((label, text(message)))
+            self.categories.append((label, text(category)))
 
         self._callbacks = fmi2CallbackFunctions()
         self._callbacks.logger = fmi2CallbackLoggerTYPE(logger)
@@ -156,6 +159,7 @@ class FMUHost:
 
     def reset(self) -> None:
         self.log.clear()
+        self.categories.clear()
         self.call("reset")
         self.state = "instantiated"
         self.time = 0.0

@@ -29,13 +29,14 @@ LABELS = fmu_host.STATUS
 
 
 class Slave:
-    """One instance (an FMUHost); .vr by name, .log [(status, message)], .fmu the fmpy
-    FMU2Slave, .call() -> status or None."""
+    """One instance (an FMUHost); .vr by name, .log [(status, message)], .categories
+    [(status, category)] of the same messages, .fmu the fmpy FMU2Slave, .call() -> status
+    or None."""
 
     def __init__(self, fmu_path, name="inst", guid=None):
         self.host = fmu_host.FMUHost(fmu_path, instance_name=name, guid=guid)
         self.md, self.dir, self.fmu = self.host.md, self.host.unzipdir, self.host.fmu
-        self.log = self.host.log
+        self.log, self.categories = self.host.log, self.host.categories
         self.vr = self.host.vr
 
     def call(self, fn, *args):

@@ -11,21 +11,25 @@
  *      build time (resources/heli_fmu_python.txt) if it still exists, else python3 on
  *      PATH (or /usr/bin:/bin when PATH is unset);
  *   3. runs it once to check its version and that the FMU's requirements import, and to
- *      find its shared libpython;
+ *      find its shared libpython: stdin /dev/null, in a process group of its own that
+ *      is killed afterwards, for at most PROBE_TIMEOUT_S seconds;
  *   4. loads libpython with global symbols and starts the interpreter as that executable
- *      would (so a virtual environment's site-packages are on sys.path), without signal
- *      handlers, and releases the GIL. The interpreter is never finalised: a process
- *      cannot unload Python safely, and the operating system reclaims it at exit.
+ *      would (so a virtual environment's site-packages are on sys.path), in UTF-8 mode
+ *      (file names are UTF-8 under any locale), without signal handlers, and releases
+ *      the GIL. The interpreter is never finalised: a process cannot unload Python
+ *      safely, and the operating system reclaims it at exit.
  *
  * Then it forwards every fmi2 call to pythonfmu's library, with guards where pythonfmu
  * would crash the host or accept what the standard forbids:
  *   - the resource location is parsed as a file URI (file:///p, file:/p,
  *     file://localhost/p, %XX escapes) and checked before pythonfmu sees it;
- *   - messages reach the host's printf-style logger as "%s" arguments, never as formats;
+ *   - messages reach the host's printf-style logger as "%s" arguments, never as formats,
+ *     with '#' written "##" and one of the FMU's declared log categories;
  *   - after a Fatal only fmi2FreeInstance reaches pythonfmu;
  *   - calls out of order (a step before initialisation or after terminate), a wrong GUID,
- *     setupExperiment with a non-finite start or stop < start, and a communication point
- *     other than the end of the previous step return fmi2Error with a log line.
+ *     setupExperiment with a non-finite start or stop < start, a communication point
+ *     other than the end of the previous step, a NULL or non-UTF-8 string and a
+ *     serialisation buffer shorter than the state return fmi2Error with a log line.
  * Anything that fails in instantiate returns NULL with one log line saying what is wrong.
  *
  * Plain C99 + POSIX and the FMI 2.0 standard's headers (third_party/fmi2/); no Python
@@ -37,6 +41,8 @@
 #include <elf.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <limits.h>
 #include <link.h>
 #include <math.h>
@@ -49,6 +55,7 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 #include <wchar.h>
 
@@ -63,6 +70,9 @@ extern char **environ;
 #define EXPORT __attribute__((visibility("default")))
 #define INNER_LIBRARY "pythonfmu-export.so"
 #define PYTHON_INFO "heli_fmu_python.txt"
+/* How long the Python probe may take (seconds) before it is stopped and fmi2Instantiate
+ * returns NULL; a real interpreter answers in well under one. */
+#define PROBE_TIMEOUT_S 5
 
 /* ------------------------------------------------------- pythonfmu's functions */
 static struct {
@@ -116,12 +126,54 @@ typedef struct {
     double time;                     /* ... and is this */
 } Instance;
 
+/* The log categories every FMU built with pythonfmu declares (modelDescription.xml's
+ * LogCategories); each message reaches the host with one of them. */
+static const char *const CATEGORIES[] = {"logStatusWarning", "logStatusDiscard",
+                                         "logStatusError", "logStatusFatal", "logAll"};
+
+/* `category` if it is a declared one, else the declared category of `status`. */
+static const char *declared_category(fmi2Status status, const char *category)
+{
+    if (category != NULL)
+        for (size_t i = 0; i < sizeof CATEGORIES / sizeof CATEGORIES[0]; i++)
+            if (strcmp(category, CATEGORIES[i]) == 0)
+                return CATEGORIES[i];
+    switch (status) {
+    case fmi2Warning: return "logStatusWarning";
+    case fmi2Discard: return "logStatusDiscard";
+    case fmi2Error: return "logStatusError";
+    case fmi2Fatal: return "logStatusFatal";
+    default: return "logAll";
+    }
+}
+
+/* Every message reaches the host here, and only here: with a declared category, as the
+ * "%s" argument of the host's printf-style logger (never as its format), and with each
+ * '#' written "##" (FMI 2.0 reserves '#' for value references such as #r12#). */
 static void emit(const fmi2CallbackFunctions *cb, const char *name, fmi2Status status,
                  const char *category, const char *text)
 {
-    if (cb != NULL && cb->logger != NULL)
-        cb->logger(cb->componentEnvironment, name ? name : "", status,
-                   category ? category : "", "%s", text);
+    if (cb == NULL || cb->logger == NULL)
+        return;
+    const char *t = text ? text : "";
+    size_t n = strlen(t), hashes = 0;
+    for (size_t i = 0; i < n; i++)
+        hashes += t[i] == '#';
+    char stack[2048];
+    char *out = n + hashes < sizeof stack ? stack : malloc(n + hashes + 1);
+    if (out == NULL)
+        return;
+    size_t j = 0;
+    for (size_t i = 0; i < n; i++) {
+        out[j++] = t[i];
+        if (t[i] == '#')
+            out[j++] = '#';
+    }
+    out[j] = '\0';
+    cb->logger(cb->componentEnvironment, name ? name : "", status,
+               declared_category(status, category), "%s", out);
+    if (out != stack)
+        free(out);
 }
 
 static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
@@ -133,8 +185,7 @@ static void logf_(Instance *in, fmi2Status status, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    emit(&in->host, in->name, status, status >= fmi2Error ? "logStatusError" : "logAll",
-         text);
+    emit(&in->host, in->name, status, NULL, text);
 }
 
 /* pythonfmu passes each message as the logger's format string. Show it as text: "%%"
@@ -337,6 +388,38 @@ static const char *PROBE =
     "missing = [m for m in sys.argv[1:] if importlib.util.find_spec(m) is None]\n"
     "print('%d.%d' % sys.version_info[:2]); print(lib); print(' '.join(missing))\n";
 
+/* 1 if the probe has exited (*status: its exit status, 128 + the signal that killed it,
+ * or -1 if unknown), 0 while it runs; it is not reaped here. */
+static int probe_exited(pid_t pid, int *status)
+{
+    siginfo_t info;
+    memset(&info, 0, sizeof info);
+    /* WNOWAIT: the exited probe stays a zombie, so its process group id cannot be reused
+     * before the group is killed */
+    if (waitid(P_PID, (id_t)pid, &info, WEXITED | WNOHANG | WNOWAIT) != 0) {
+        if (errno == EINTR)
+            return 0;
+        *status = -1;                /* ECHILD: the host reaps its children itself */
+        return 1;
+    }
+    if (info.si_pid == 0)
+        return 0;
+    *status = info.si_code == CLD_EXITED ? info.si_status : 128 + info.si_status;
+    return 1;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Run the probe script in `python` (stdin /dev/null, stderr discarded, in a process
+ * group of its own) for at most PROBE_TIMEOUT_S seconds; fills version, libpython path
+ * and the missing modules. Whatever happens, the probe's process group is killed and the
+ * probe reaped before this returns (a background child it left holding the pipe does
+ * not keep the loader waiting). */
 static int run_probe(const char *python, const char *modules, char *version, char *lib,
                      char *missing, size_t size, char *why, size_t why_size)
 {
@@ -344,6 +427,8 @@ static int run_probe(const char *python, const char *modules, char *version, cha
     char mods[1024];
     int argc = 0;
     argv[argc++] = (char *)python;
+    argv[argc++] = "-X";                /* paths printed as UTF-8 under any locale */
+    argv[argc++] = "utf8";
     argv[argc++] = "-c";
     argv[argc++] = (char *)PROBE;
     snprintf(mods, sizeof mods, "%s", modules);
@@ -352,41 +437,87 @@ static int run_probe(const char *python, const char *modules, char *version, cha
     argv[argc] = NULL;
 
     int out[2];
-    if (pipe(out) != 0) {
+    if (pipe2(out, O_CLOEXEC) != 0) {
         snprintf(why, why_size, "cannot create a pipe to run %s: %s", python, strerror(errno));
         return 0;
     }
     posix_spawn_file_actions_t fa;
+    posix_spawnattr_t attr;
     posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_adddup2(&fa, out[1], 1);
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
     pid_t pid;
-    int rc = posix_spawn(&pid, python, &fa, NULL, argv, environ);
+    int rc = posix_spawn(&pid, python, &fa, &attr, argv, environ);
     posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
     close(out[1]);
     if (rc != 0) {
         close(out[0]);
         snprintf(why, why_size, "cannot run %s: %s", python, strerror(rc));
         return 0;
     }
+    fcntl(out[0], F_SETFL, O_NONBLOCK);
     char buf[3 * PATH_MAX];
     size_t n = 0;
-    ssize_t r;
-    while ((r = read(out[0], buf + n, sizeof buf - 1 - n)) > 0 && n < sizeof buf - 1)
-        n += (size_t)r;
-    close(out[0]);
-    buf[n] = '\0';
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    int status = -1, exited = 0, eof = 0;
+    double deadline = now_s() + PROBE_TIMEOUT_S;
+    for (;;) {
+        for (;;) {                      /* take what the pipe holds (beyond buf: dropped) */
+            char chunk[4096];
+            ssize_t r = read(out[0], chunk, sizeof chunk);
+            if (r > 0) {
+                size_t k = (size_t)r < sizeof buf - 1 - n ? (size_t)r : sizeof buf - 1 - n;
+                memcpy(buf + n, chunk, k);
+                n += k;
+                continue;
+            }
+            if (r == 0)
+                eof = 1;
+            else if (errno == EINTR)
+                continue;
+            break;
+        }
+        if (eof || exited)
+            break;
+        exited = probe_exited(pid, &status);
+        if (exited)
+            continue;                   /* one more read: what it wrote before exiting */
+        double left = deadline - now_s();
+        if (left <= 0)
+            break;
+        struct pollfd pfd = {out[0], POLLIN, 0};
+        int ms = (int)(left * 1000.0) + 1;
+        poll(&pfd, 1, ms < 50 ? ms : 50);   /* wakes at least every 50 ms to see an exit */
     }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    while (!exited && now_s() < deadline) {     /* EOF seen: wait for the exit status */
+        exited = probe_exited(pid, &status);
+        if (!exited) {
+            struct timespec pause = {0, 10 * 1000 * 1000};
+            nanosleep(&pause, NULL);
+        }
+    }
+    close(out[0]);
+    kill(-pid, SIGKILL);                /* the probe's group: the probe and its children */
+    while (waitpid(pid, NULL, 0) < 0 && errno == EINTR) {
+    }
+    buf[n] = '\0';
+    if (!exited) {
+        snprintf(why, why_size, "%s did not answer within %d s (the version probe `%s -c "
+                 "...` was stopped)", python, PROBE_TIMEOUT_S, python);
+        return 0;
+    }
+    if (status != 0 && status != -1) {
         snprintf(why, why_size, "%s does not run as Python 3 (probe exit status %d)", python,
-                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+                 status);
         return 0;
     }
     char *lines[3] = {"", "", ""};
-    char *save = NULL, *s = buf;
+    char *s = buf;
+    int got = 0;
     for (int i = 0; i < 3; i++) {
         char *nl = strchr(s, '\n');
         if (nl == NULL)
@@ -394,8 +525,20 @@ static int run_probe(const char *python, const char *modules, char *version, cha
         *nl = '\0';
         lines[i] = s;
         s = nl + 1;
+        got++;
     }
-    (void)save;
+    int v1, v2;
+    char tail;
+    if (got < 3 || sscanf(lines[0], "%d.%d%c", &v1, &v2, &tail) != 2) {
+        if (n == 0)
+            snprintf(why, why_size, "%s does not run as Python 3 (it answered the version "
+                     "probe with no output, no version)", python);
+        else
+            snprintf(why, why_size, "%s does not run as Python 3 (it answered the version "
+                     "probe with \"%.60s\", not a version and two more lines)", python,
+                     lines[0][0] ? lines[0] : buf);
+        return 0;
+    }
     snprintf(version, size, "%s", lines[0]);
     snprintf(lib, size, "%s", lines[1]);
     snprintf(missing, size, "%s", lines[2]);
@@ -463,9 +606,10 @@ static int ensure_python(const char *resources)
     if (!pick_python(resources, python, sizeof python, rule, sizeof rule)) {
         snprintf(python_error, sizeof python_error,
                  "no Python %s found: HELI_FMU_PYTHON is unset, the interpreter recorded at "
-                 "build time is gone and there is no python3 on PATH; install Python %s and "
-                 "run: python%s -m pip install %s, then set HELI_FMU_PYTHON to it",
-                 want, want, want, install);
+                 "build time is gone and there is no python3 on PATH; install Python %s, "
+                 "make a virtual environment with the FMU's requirements (python%s -m venv "
+                 "DIR && DIR/bin/python -m pip install %s) and set HELI_FMU_PYTHON=DIR/bin/"
+                 "python", want, want, want, install);
     } else if (!run_probe(python, modules, version, lib, missing, sizeof version, why,
                           sizeof why)) {
         snprintf(python_error, sizeof python_error, "Python from %s: %s", rule, why);
@@ -475,8 +619,10 @@ static int ensure_python(const char *resources)
                  "to a Python %s executable", python, rule, version, want, want);
     } else if (missing[0] != '\0') {
         snprintf(python_error, sizeof python_error,
-                 "%s (from %s) lacks the FMU's requirements (%s): run %s -m pip install %s",
-                 python, rule, missing, python, install);
+                 "%s (from %s) lacks the FMU's requirements (%s): make a virtual "
+                 "environment with them (%s -m venv DIR && DIR/bin/python -m pip install %s) "
+                 "and set HELI_FMU_PYTHON=DIR/bin/python", python, rule, missing, python,
+                 install);
     } else if (lib[0] == '\0') {
         snprintf(python_error, sizeof python_error,
                  "%s (from %s) has no shared libpython%s (built without --enable-shared): "
@@ -489,6 +635,7 @@ static int ensure_python(const char *resources)
         py_ptr_void save = h ? (py_ptr_void)dlsym(h, "PyEval_SaveThread") : NULL;
         py_decode decode = h ? (py_decode)dlsym(h, "Py_DecodeLocale") : NULL;
         py_int_void is_init = h ? (py_int_void)dlsym(h, "Py_IsInitialized") : NULL;
+        int *utf8_mode = h ? (int *)dlsym(h, "Py_UTF8Mode") : NULL;
         if (!set_program || !init || !save || !decode || !is_init) {
             snprintf(python_error, sizeof python_error, "cannot load %s (%s): %s", lib, rule,
                      h ? "Python C-API functions missing" : dlerror());
@@ -496,6 +643,14 @@ static int ensure_python(const char *resources)
             /* The program name is the executable's path, so Python finds its prefix and a
              * virtual environment's pyvenv.cfg as that executable would. It must stay
              * valid while the interpreter lives: never freed. */
+            /* Python's UTF-8 mode (PEP 540, as -X utf8): file names, sys.path and the
+             * standard streams are UTF-8 whatever the host's locale. The embedded
+             * interpreter does not turn it on by itself under the C locale, as the
+             * python executable does, and then cannot encode a non-ASCII resource
+             * path. Read by Py_InitializeEx (and by Py_DecodeLocale below); a legacy
+             * global that Python 3.11 has, so optional. */
+            if (utf8_mode != NULL)
+                *utf8_mode = 1;
             wchar_t *program = decode(python, NULL);
             if (program != NULL)
                 set_program(program);
@@ -745,12 +900,15 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType,
         emit(functions, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
-    if (read_guid(resources, guid, sizeof guid) &&
-        (fmuGUID == NULL || strcmp(guid, fmuGUID) != 0)) {
+    if (fmuGUID == NULL) {
+        emit(functions, name, fmi2Error, NULL, "fmi2Instantiate: the GUID is NULL (pass "
+             "the guid attribute of the FMU's modelDescription.xml)");
+        return NULL;
+    }
+    if (read_guid(resources, guid, sizeof guid) && strcmp(guid, fmuGUID) != 0) {
         char text[1024];
         snprintf(text, sizeof text, "fmi2Instantiate: GUID \"%.200s\" is not this FMU's "
-                 "(\"%s\"): the host read another model description", fmuGUID ? fmuGUID : "",
-                 guid);
+                 "(\"%s\"): the host read another model description", fmuGUID, guid);
         emit(functions, name, fmi2Error, "logStatusError", text);
         return NULL;
     }
@@ -1006,7 +1164,69 @@ GETSET(fmi2GetString, GetString, fmi2String)
 GETSET(fmi2SetReal, SetReal, const fmi2Real)
 GETSET(fmi2SetInteger, SetInteger, const fmi2Integer)
 GETSET(fmi2SetBoolean, SetBoolean, const fmi2Boolean)
-GETSET(fmi2SetString, SetString, const fmi2String)
+
+/* Offset of the first byte of `t` that does not start or continue a UTF-8 sequence as
+ * Python's strict decoder reads it (no overlong forms, no surrogates, at most
+ * U+10FFFF), or -1 when all of `t` is UTF-8. */
+static long utf8_problem(const char *t)
+{
+    const unsigned char *u = (const unsigned char *)t;
+    for (long i = 0; u[i] != 0;) {
+        unsigned char c = u[i];
+        int extra;
+        unsigned lo = 0x80, hi = 0xBF;       /* range of the byte after the first */
+        if (c < 0x80) {
+            i++;
+            continue;
+        } else if (c >= 0xC2 && c <= 0xDF) {
+            extra = 1;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            extra = 2;
+            if (c == 0xE0) lo = 0xA0;        /* overlong */
+            if (c == 0xED) hi = 0x9F;        /* surrogates */
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            extra = 3;
+            if (c == 0xF0) lo = 0x90;        /* overlong */
+            if (c == 0xF4) hi = 0x8F;        /* beyond U+10FFFF */
+        } else {
+            return i;
+        }
+        for (int k = 1; k <= extra; k++) {
+            unsigned b = u[i + k];
+            if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF))
+                return i;
+        }
+        i += extra + 1;
+    }
+    return -1;
+}
+
+/* pythonfmu turns a NULL or non-UTF-8 string into a Python exception (fmi2Fatal, the
+ * instance lost): refused here with fmi2Error, nothing set. */
+EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                const fmi2String values[])
+{
+    INSTANCE("fmi2SetString");
+    if (n > 0 && (vr == NULL || values == NULL)) {
+        logf_(in, fmi2Error, "fmi2SetString: %zu value references but a NULL array", n);
+        return fmi2Error;
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (values[i] == NULL) {
+            logf_(in, fmi2Error, "fmi2SetString: the value for value reference %u is NULL; "
+                  "nothing was set", vr[i]);
+            return fmi2Error;
+        }
+        long bad = utf8_problem(values[i]);
+        if (bad >= 0) {
+            logf_(in, fmi2Error, "fmi2SetString: the value for value reference %u is not "
+                  "UTF-8 text (byte 0x%02x at offset %ld); nothing was set", vr[i],
+                  (unsigned char)values[i][bad], bad);
+            return fmi2Error;
+        }
+    }
+    return track(in, inner.SetString(in->c, vr, n, values));
+}
 
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
@@ -1063,7 +1283,18 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state,
     INSTANCE("fmi2SerializeFMUstate");
     if (state == NULL || bytes == NULL)
         return fmi2Error;
-    return track(in, inner.SerializeFMUstate(in->c, state, bytes, size));
+    /* pythonfmu copies `size` bytes whatever the state's length: a short buffer would
+     * hold a truncated state, a long one bytes read past the state's end */
+    size_t need = 0;
+    fmi2Status s = track(in, inner.SerializedFMUstateSize(in->c, state, &need));
+    if (s > fmi2Warning)
+        return s;
+    if (size < need) {
+        logf_(in, fmi2Error, "fmi2SerializeFMUstate: the buffer holds %zu bytes, the state "
+              "needs %zu (ask fmi2SerializedFMUstateSize); nothing was written", size, need);
+        return fmi2Error;
+    }
+    return track(in, inner.SerializeFMUstate(in->c, state, bytes, need));
 }
 
 EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[],
