@@ -172,20 +172,43 @@ def _shown(p: Param, value: float) -> str:
     return f"{math.degrees(value):.12g}" if p.angle else repr(value)
 
 
+def _shown_raw(value: Any) -> str:
+    """A value as a message quotes it: at most 60 characters of its repr (a file can hold
+    a 400-digit integer or an array nested thousands deep)."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10 ** 60:
+        return f"an integer of {len(str(abs(value)))} digits"
+    try:
+        text = repr(value)
+    except RecursionError:
+        return "a value nested too deeply"
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _finite(where: str, value: Any) -> float:
+    """value as a finite float, else ConfigError (bool and non-numbers refused; an integer
+    too large for a float is not finite)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where} must be a number, got {_shown_raw(value)}")
+    try:
+        v = float(value)
+    except OverflowError:
+        v = math.inf
+    if not math.isfinite(v):
+        raise ConfigError(f"{where} must be finite, got {_shown_raw(value)}")
+    return v
+
+
 def _check_value(p: Param, value: Any) -> None:
     """The hard limits (the FMU's min/max), then the plausible range (file units); a
     value equal to its default (which switches a feature off) is not range-checked."""
     where = f"{p.section}.{p.file_key}"
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where} must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise ConfigError(f"{where} must be finite, got {value!r}")
+    _finite(where, value)
     lo, hi = p.minimum, p.maximum
     if lo is not None and (value <= lo if p.exclusive_min else value < lo):
         raise ConfigError(f"{where} must be {'>' if p.exclusive_min else '>='} {lo}, "
-                          f"got {value!r}")
+                          f"got {_shown_raw(value)}")
     if hi is not None and value > hi:
-        raise ConfigError(f"{where} must be <= {hi}, got {value!r}")
+        raise ConfigError(f"{where} must be <= {hi}, got {_shown_raw(value)}")
     if p.plausible is None or (p.default is not REQUIRED and value == p.default):
         return
     shown = math.degrees(value) if p.angle else value
@@ -283,27 +306,23 @@ def _coerce(p: Param, value: Any) -> Any:
         table = {"counter-clockwise": 1, "clockwise": -1}
         if value not in table:
             raise ConfigError(f"{where} must be 'counter-clockwise' or 'clockwise', "
-                              f"got {value!r}")
+                              f"got {_shown_raw(value)}")
         return table[value]
     if p.kind == "table":
         if not isinstance(value, list):
-            raise ConfigError(f"{where} must be a list of numbers, got {value!r}")
+            raise ConfigError(f"{where} must be a list of numbers, got {_shown_raw(value)}")
         items = tuple(_number(where, v) for v in value)
         return tuple(math.radians(v) for v in items) if p.angle else items
     value = _number(where, value)
     if p.kind == "int":
         if value != int(value):
-            raise ConfigError(f"{where} must be a whole number, got {value!r}")
+            raise ConfigError(f"{where} must be a whole number, got {_shown_raw(value)}")
         return int(value)
     return math.radians(value) if p.angle else value
 
 
 def _number(where: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where} must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise ConfigError(f"{where} must be finite, got {value!r}")
-    return float(value)
+    return _finite(where, value)
 
 
 def _read_section(section: str, table: Mapping[str, Any]) -> dict[str, Any]:
@@ -342,6 +361,10 @@ def _flap_set(values: dict[str, Any], rho: float) -> None:
         if k not in values:
             raise ConfigError(f"missing key(s) in [main_rotor]: {k}")
     e = values.setdefault("hinge_offset", 0.0)
+    # the range checks of what the conversion divides by, before it divides
+    for k in ("radius", "angular_speed", "lift_slope", "chord", "hinge_offset"):
+        _check_value(BY_KEY[f"main_rotor.{k}"], values[k])
+    _check_value(BY_KEY["atmosphere.density"], rho)
     radius, omega = values["radius"], values["angular_speed"]
     if matches[0] == "(b)":
         inertia, spring = values.pop("flap_inertia"), values.pop("flap_spring")
@@ -437,6 +460,9 @@ def load_helicopter(name_or_path: str | Path | None = None) -> Helicopter:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"{source}: cannot be read: arrays or tables nested too "
+                          f"deeply") from None
     return helicopter_from_dict(data, source)
 
 
