@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import fcntl
 import os
+import re
 import stat
 import sys
 import tempfile
@@ -68,15 +70,65 @@ def is_stdout(path) -> bool:
     return str(path) == STDOUT
 
 
+#: a path that names one of this process's open descriptors (/dev/stdout and /dev/fd/N
+#: lead there): /proc/self/fd/N, /proc/PID/fd/N, /proc/PID/task/TID/fd/N
+_FD_PATH = re.compile(r"/proc/(?:self|thread-self|(\d+))(?:/task/\d+)?/fd/(\d+)")
+
+
+def own_descriptor(path) -> int | None:
+    """The descriptor of this process that ``path`` names (``/dev/stdout``, ``/dev/stderr``,
+    ``/dev/fd/N``, ``/proc/self/fd/N``, or a symlink to one of them), else None. Such a
+    path is the stream already open (a pipe, a terminal, a file opened with ``>>``), which
+    is written in place: opening the path anew would fail for a pipe (its target is no
+    file) and truncate or replace a file the shell opened for appending."""
+    text = os.fspath(path)
+    if text == STDOUT or text == "":
+        return None
+    p = os.path.abspath(text)
+    for _ in range(40):                          # the kernel's limit on a symlink chain
+        p = os.path.join(os.path.realpath(os.path.dirname(p)), os.path.basename(p))
+        m = _FD_PATH.fullmatch(p)
+        if m and (m.group(1) is None or int(m.group(1)) == os.getpid()):
+            return int(m.group(2))
+        if not os.path.islink(p):
+            return None
+        p = os.path.join(os.path.dirname(p), os.readlink(p))
+    return None
+
+
+def names_standard_output(path) -> bool:
+    """Whether writing ``path`` writes this process's standard output (``-``,
+    ``/dev/stdout``): the summary line then goes to stderr."""
+    return path is not None and (is_stdout(path) or own_descriptor(path) == 1)
+
+
+def _check_descriptor(text: str, fd: int) -> None:
+    try:
+        flags = fcntl.fcntl(fd, fcntl.F_GETFL)
+    except OSError:
+        raise OutputError(f"cannot write {text}: descriptor {fd} is not open") from None
+    if flags & os.O_ACCMODE == os.O_RDONLY:
+        raise OutputError(f"cannot write {text}: descriptor {fd} is open for reading only")
+
+
 def check_output_path(path) -> Path | None:
-    """The file that writing ``path`` changes (symlinks followed), or None for stdout.
-    OutputError when it cannot be written: empty, a directory, a missing directory, no
-    permission."""
+    """The file that writing ``path`` changes (symlinks followed), or None for a stream
+    already open: stdout (``-``) or a descriptor of this process (own_descriptor).
+    OutputError when it cannot be written: empty, a directory, a missing directory
+    (also a name ending in ``/`` that is not a directory), no permission, a closed
+    descriptor."""
     text = os.fspath(path) if path is not None else ""
     if text == "":
         raise OutputError("--output is empty: give a file name, or - for standard output")
     if text == STDOUT:
         return None
+    fd = own_descriptor(text)
+    if fd is not None:
+        _check_descriptor(text, fd)
+        return None
+    if text.endswith(os.sep) and not os.path.isdir(text):
+        raise OutputError(f"cannot write {text}: no such directory {text} (a name ending "
+                          f"in {os.sep} is a folder; give a file name)")
     target = Path(os.path.realpath(text))      # follows every symlink (even a dangling one)
     try:
         st = os.stat(target)
@@ -106,12 +158,21 @@ def open_output(path, binary: bool = False):
     stdout) is written in place."""
     target = check_output_path(path)
     mode, newline = ("wb", None) if binary else ("w", "")
-    if target is None:
-        out = sys.stdout.buffer if binary else sys.stdout
+    fd = 1 if is_stdout(path) else own_descriptor(path)
+    if target is None and fd in (1, 2):         # Python's own stream: prints stay in order
+        out = sys.stdout if fd == 1 else sys.stderr
+        if out is None:
+            raise OutputError(f"cannot write {path}: descriptor {fd} is not open")
+        out.flush()
+        out = out.buffer if binary else out
         try:
             yield out
         finally:
             out.flush()
+        return
+    if target is None:                          # another open descriptor: a copy of it
+        with os.fdopen(os.dup(fd), mode, newline=newline) as f:
+            yield f
         return
     try:
         st = os.stat(target)

@@ -5,6 +5,9 @@
 - 1: the model or the FMU could not do it, the same one line (TrimError,
   SimulationDiverged, LinearisationError, FMURunError, SSPRunError, and a build that
   failed: BuildError, SSPBuildError);
+- 141 (128 + SIGPIPE), nothing printed: the reader of standard output went away
+  (``| head -1``), as for any Unix tool; a closed standard output (``>&-``) is refused
+  with exit status 2 before the command runs;
 - 130: Ctrl-C; 128 + n: SIGTERM or SIGHUP (both raise ``Terminated`` so that every
   ``finally`` runs: temporary files and folders, child processes).
 """
@@ -46,12 +49,56 @@ def error_classes() -> tuple[tuple, tuple]:
     return bad_input + (SSPError,), failed
 
 
+#: the exit status when the reader of standard output went away (``| head -1``): what a
+#: shell reports for a tool that SIGPIPE ended, 128 + 13, with nothing printed
+BROKEN_PIPE = 128 + signal.SIGPIPE
+
+
+def stdout_is_broken() -> bool:
+    """Whether standard output is a pipe whose reader has gone (poll reports an error on
+    its write end)."""
+    import select
+    try:
+        poller = select.poll()
+        poller.register(1, select.POLLOUT)
+        return any(ev & (select.POLLERR | select.POLLHUP) for _, ev in poller.poll(0))
+    except (OSError, ValueError):
+        return False
+
+
+def _quiet_stdout() -> None:
+    """Standard output onto /dev/null, so that the interpreter's last flush of what is
+    still buffered for the gone reader is silent."""
+    import os
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.close(devnull)
+    except OSError:
+        pass
+
+
 def run_command(func, args) -> int:
-    """Run ``func(args)`` and turn what it raises into the exit status (module docstring)."""
+    """Run ``func(args)`` and turn what it raises into the exit status (module docstring).
+    A closed standard output (``>&-``) is refused before the command runs: its output
+    would be lost; a reader of standard output that went away (``| head -1``) ends the
+    command quietly with BROKEN_PIPE."""
+    if sys.stdout is None:
+        print("heli-fmu: error: standard output is closed: the command's output would be "
+              "lost (give it a file or a pipe, e.g. >/dev/null)", file=sys.stderr)
+        return 2
     bad_input, failed = error_classes()
     with signals_raise():
         try:
-            return func(args)
+            code = func(args)
+            sys.stdout.flush()           # a reader that went away is seen here, not at exit
+            return code
+        except BrokenPipeError as exc:
+            if stdout_is_broken():
+                _quiet_stdout()
+                return BROKEN_PIPE
+            print(f"heli-fmu: error: {exc}", file=sys.stderr)
+            return 2
         except failed as exc:
             print(f"heli-fmu: error: {exc}", file=sys.stderr)
             return 1

@@ -13,8 +13,11 @@ from .types import KNOT, finite, in_range, inflow_model, non_negative, output_pa
 
 
 def say(args, text: str) -> None:
-    """The one-line summary: on stdout, or on stderr when the CSV goes to stdout."""
-    print(text, file=sys.stderr if getattr(args, "output", None) == "-" else sys.stdout)
+    """The one-line summary: on stdout, or on stderr when the CSV goes to stdout (``-``,
+    ``/dev/stdout``)."""
+    from ..atomic import names_standard_output
+    to_stdout = names_standard_output(getattr(args, "output", None))
+    print(text, file=sys.stderr if to_stdout else sys.stdout)
 
 
 def add_speed_args(p) -> None:

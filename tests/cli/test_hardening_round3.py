@@ -124,3 +124,101 @@ def test_a_long_value_is_quoted_short(capsys, tmp_path):
     assert code == 2
     line = one_line(err)
     assert "body.mass must be a number" in line and len(line) < 300
+
+
+# --- 16. a name ending in / that is no directory -------------------------------------------
+
+def test_output_with_a_trailing_slash_is_no_directory(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_cli(capsys, *SHORT, "--output", "trailing/")
+    assert code == 2
+    assert "cannot write trailing/: no such directory" in one_line(err)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_output_with_a_trailing_slash_on_a_file(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("a.csv").write_text("keep\n")
+    code, _, err = run_cli(capsys, *SHORT, "--output", "a.csv/")
+    assert code == 2 and "no such directory" in one_line(err)
+    assert Path("a.csv").read_text() == "keep\n"
+
+
+# --- 5. /dev/stdout and /dev/stderr: the open stream, written in place ----------------------
+
+@pytest.mark.parametrize("device,redirect", [("/dev/stdout", ">>"), ("/dev/stderr", "2>>")])
+def test_dev_stdout_appends_to_a_log(tmp_path, device, redirect):
+    log = tmp_path / "log.txt"
+    log.write_text("earlier line\n")
+    p = shell(f"$H {' '.join(SHORT)} --output {device} {redirect} log.txt", tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
+    text = log.read_text()
+    assert text.startswith("earlier line\ntime,u,"), text[:200]
+    assert text.count("time,u,") == 1 and len(text.splitlines()) == 1 + 7
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["log.txt"]
+
+
+def test_dev_stdout_into_a_pipe(tmp_path):
+    p = shell(f"$H {' '.join(SHORT)} --output /dev/stdout | cat", tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.startswith("time,u,") and len(p.stdout.splitlines()) == 7
+    assert "wrote /dev/stdout: 6 rows" in p.stderr        # the summary is not in the CSV
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_dev_stderr_into_a_pipe(tmp_path):
+    p = shell(f"$H {' '.join(SHORT)} --output /dev/stderr 2>&1 >/dev/null | cat", tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.startswith("time,u,") and len(p.stdout.splitlines()) == 7
+
+
+def test_dev_fd_symlink_is_the_descriptor(tmp_path):
+    (tmp_path / "out").symlink_to("/dev/fd/1")
+    (tmp_path / "log.txt").write_text("earlier line\n")
+    p = shell(f"$H {' '.join(SHORT)} --output out >> log.txt", tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert (tmp_path / "out").is_symlink()
+    assert (tmp_path / "log.txt").read_text().startswith("earlier line\ntime,u,")
+
+
+def test_closed_descriptor_is_an_error(tmp_path):
+    p = shell(f"$H {' '.join(SHORT)} --output /dev/fd/7", tmp_path)
+    assert p.returncode == 2
+    assert "cannot write /dev/fd/7: descriptor 7 is not open" in one_line(p.stderr)
+
+
+# --- 14. a reader that went away; a closed stdout ------------------------------------------
+
+@pytest.mark.parametrize("command", [
+    "$H simulate --duration 2 --output - | head -1",
+    "$H trim --json | head -c 5",
+])
+def test_reader_gone_is_a_quiet_exit(tmp_path, command):
+    p = shell(f"{command}; echo \"status ${{PIPESTATUS[0]}}\" >&2", tmp_path)
+    assert "Broken pipe" not in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert p.stderr.strip().splitlines()[-1] == "status 141", p.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_fmu_run_reader_gone_is_quiet(tmp_path):
+    """fmu-run and ssp-run share simulate's run_command path; here with a fake harness (no
+    FMU is built): the rows written into a pipe whose reader has gone."""
+    script = (
+        "import sys, numpy as np\n"
+        "from heli_fmu.cli import errors, main\n"
+        "from heli_fmu.atomic import open_output, CSVWriter\n"
+        "def func(args):\n"
+        "    with open_output('-') as f:\n"
+        "        CSVWriter(f, ['a', 'b']).write_all(np.ones((200000, 2)))\n"
+        "    return 0\n"
+        "sys.exit(errors.run_command(func, None))\n")
+    p = shell(f"{sys.executable} -c \"{script}\" | head -1; "
+              f"echo \"status ${{PIPESTATUS[0]}}\" >&2", tmp_path)
+    assert "Broken pipe" not in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert p.stderr.strip().splitlines()[-1] == "status 141", p.stderr
+
+
+def test_closed_stdout_is_an_error(tmp_path):
+    p = shell("$H trim >&-", tmp_path)
+    assert p.returncode == 2
+    assert "standard output is closed" in one_line(p.stderr)
