@@ -20,6 +20,7 @@ import re
 import stat
 import sys
 import tempfile
+import time
 import zipfile
 from pathlib import Path
 
@@ -42,6 +43,62 @@ def _temp_prefix(name: str) -> str:
     return "." + os.fsdecode(os.fsencode(name)[:TEMP_NAME_BYTES]) + "."
 
 
+#: a temporary file of ours that nobody holds and that is older than this (s) is a dead
+#: run's (SIGKILL, a crash, a power cut): the next run writing beside it removes it
+STALE_TEMP_S = 60.0
+#: characters tempfile.mkstemp puts between the prefix and the suffix
+_RANDOM_CHARS = 8
+
+
+def _locked_temp(target: Path) -> tuple[int, str]:
+    """(descriptor, path) of a new temporary file beside target, named as _temp_prefix
+    says, with an exclusive flock on it that is held while the descriptor (or a dup of it)
+    is open: a run that is killed releases it, and so its file is seen to be stale. First
+    removes the stale temporary files of the same prefix (remove_stale_temps)."""
+    remove_stale_temps(target)
+    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp",
+                               dir=target.parent)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        pass                                     # a file system without locks: no cleaning
+    return fd, tmp
+
+
+def remove_stale_temps(target: Path) -> list[str]:
+    """Remove the temporary files beside target that a killed run left (a name of
+    _temp_prefix + 8 characters + .tmp, a regular file older than STALE_TEMP_S that no
+    process holds a lock on); the names removed. A live run holds its lock until its file
+    is renamed, so only a dead run's file is removed."""
+    prefix = _temp_prefix(target.name)
+    try:
+        names = os.listdir(target.parent)
+    except OSError:
+        return []
+    removed, now = [], time.time()
+    for name in names:
+        if not (name.startswith(prefix) and name.endswith(".tmp")
+                and len(name) == len(prefix) + _RANDOM_CHARS + len(".tmp")):
+            continue
+        path = os.path.join(target.parent, name)
+        try:
+            fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        except OSError:
+            continue
+        try:
+            st = os.fstat(fd)
+            if not stat.S_ISREG(st.st_mode) or now - st.st_mtime < STALE_TEMP_S:
+                continue
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)    # OSError: a live run's
+            os.unlink(path)
+            removed.append(name)
+        except OSError:
+            continue
+        finally:
+            os.close(fd)
+    return removed
+
+
 def _default_mode() -> int:
     umask = os.umask(0)
     os.umask(umask)
@@ -54,9 +111,7 @@ def atomic_path(path):
     usual permissions from the umask), on any error or signal it is removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(path.name), suffix=".tmp",
-                               dir=path.parent)
-    os.close(fd)
+    fd, tmp = _locked_temp(path)          # the descriptor holds the lock until the end
     try:
         yield Path(tmp)
         os.chmod(tmp, _default_mode())
@@ -64,6 +119,7 @@ def atomic_path(path):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        os.close(fd)
 
 
 def is_stdout(path) -> bool:
@@ -187,10 +243,10 @@ def open_output(path, binary: bool = False):
             yield f
         return
     try:
-        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp",
-                                   dir=target.parent)
+        fd, tmp = _locked_temp(target)
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror}") from None
+    lock = os.dup(fd)                     # holds the lock until the file is renamed
     try:
         with os.fdopen(fd, mode, newline=newline) as f:
             yield f
@@ -199,6 +255,7 @@ def open_output(path, binary: bool = False):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        os.close(lock)
 
 
 class CSVWriter:

@@ -199,8 +199,68 @@ def check_run_size(duration: float, dt_out: float, what: str = "output interval"
                          f"{what} or a shorter duration")
 
 
-#: output points run by one compiled call (march) of iter_chunks
+#: at most this many integration steps in a run (duration / step): 3600 s at the default
+#: 0.5 deg azimuth step is 1.4e7 to 1.8e7 for the shipped helicopters; this is about
+#: 17 minutes of RK4 at 20 us a step
+MAX_STEPS = 50_000_000
+
+
+def check_step_count(duration: float, h: float, azimuth_step_deg: float) -> None:
+    """ValueError, naming the limit, for a run of more than MAX_STEPS integration steps of
+    h (s) (the azimuth step azimuth_step_deg, for the message)."""
+    n = duration / h
+    if n > MAX_STEPS:
+        raise ValueError(f"{duration:g} s at an azimuth step of {azimuth_step_deg:g} deg is "
+                         f"{n:.3g} integration steps, more than the limit of {MAX_STEPS} "
+                         f"steps: give a larger --azimuth-step or a shorter duration")
+
+
+#: output points run by one compiled call (march) of iter_chunks, at most
 CHUNK_POINTS = 4096
+#: integration steps of one compiled call, at most (about 0.4 s of RK4): the run comes
+#: back to Python between calls, where a signal (Ctrl-C, SIGTERM) is acted on. An interval
+#: between output points longer than this is cut into pieces of this many steps
+CHUNK_STEPS = 20_000
+
+
+def _split_long_intervals(times, record, ctrl, h):
+    """The points with unrecorded points added inside every interval of more than
+    CHUNK_STEPS steps of h, every CHUNK_STEPS steps, with the controls of the interval's
+    start (the controls are held within an interval)."""
+    span = CHUNK_STEPS * h
+    long = np.flatnonzero(np.diff(times) > span * (1.0 + 1e-9))
+    if len(long) == 0:
+        return times, record, ctrl
+    t_parts, r_parts, c_parts, prev = [], [], [], 0
+    for i in long:
+        n = int(math.ceil((times[i + 1] - times[i]) / span)) - 1
+        sub = times[i] + span * np.arange(1, n + 1)
+        sub = sub[sub < times[i + 1]]
+        t_parts += [times[prev:i + 1], sub]
+        r_parts += [record[prev:i + 1], np.zeros(len(sub), bool)]
+        c_parts += [ctrl[prev:i + 1], np.repeat(ctrl[i:i + 1], len(sub), axis=0)]
+        prev = i + 1
+    t_parts.append(times[prev:])
+    r_parts.append(record[prev:])
+    c_parts.append(ctrl[prev:])
+    return np.concatenate(t_parts), np.concatenate(r_parts), np.concatenate(c_parts)
+
+
+def _chunks(times, h):
+    """(first, last) point of each compiled call: consecutive, sharing their end points,
+    each of at most CHUNK_POINTS intervals and (unless one interval is longer, which
+    _split_long_intervals prevents) CHUNK_STEPS steps."""
+    if len(times) < 2:
+        return [(0, len(times) - 1)]
+    steps = np.ceil(np.diff(times) / h - 1e-9)
+    cum = np.concatenate([[0.0], np.cumsum(steps)])
+    out, start, last_point = [], 0, len(times) - 1
+    while start < last_point:
+        last = int(np.searchsorted(cum, cum[start] + CHUNK_STEPS, side="right")) - 1
+        last = max(start + 1, min(last, start + CHUNK_POINTS, last_point))
+        out.append((start, last))
+        start = last
+    return out
 
 
 def iter_chunks(model, op: OperatingPoint, duration: float,
@@ -208,13 +268,15 @@ def iter_chunks(model, op: OperatingPoint, duration: float,
                 output_interval: float | None = None):
     """The rows of ``simulate`` in blocks, each (time (n,), outputs (n, N_OUTPUTS),
     controls (n, 4)) of fresh arrays; each block is run and recorded by one compiled
-    call (integrators.march). The run's size is checked first (check_run_size)."""
+    call (integrators.march) of at most CHUNK_STEPS steps, so that a signal is acted on
+    between calls. The run's size is checked first (check_run_size, check_step_count)."""
     sim = Simulator(model, op, azimuth_step_deg, integrator)
     if output_interval is None:         # every integration step (and the end)
         dt_out = min(sim.h, duration) if isinstance(duration, (int, float)) else sim.h
     else:
         dt_out = float(output_interval)
     check_run_size(duration, dt_out)
+    check_step_count(duration, sim.h, azimuth_step_deg)
     n_out = int(math.floor(duration / dt_out + 1e-9))
     n_grid = output_row_count(duration, dt_out)
 
@@ -232,9 +294,10 @@ def iter_chunks(model, op: OperatingPoint, duration: float,
     order = np.argsort(times, kind="stable")
     times, record = times[order], record[order]
     ctrl = controls_at(sim.trim_controls, inputs, times)
+    times, record, ctrl = _split_long_intervals(times, record, ctrl, sim.h)
     x = sim.x
-    for start in range(0, max(len(times) - 1, 1), CHUNK_POINTS):
-        stop = min(start + CHUNK_POINTS + 1, len(times))   # a block ends where the next starts
+    for start, last in _chunks(times, sim.h):
+        stop = last + 1                   # a block ends where the next starts
         rec = record[start:stop].copy()
         if start > 0:
             rec[0] = False            # recorded with the block before

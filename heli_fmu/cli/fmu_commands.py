@@ -23,14 +23,17 @@ def case_from_args(args):
     uses its tip speed."""
     from ..config import load_helicopter
     from ..fmu.harness import Case
-    from ..simulate import check_azimuth_step, check_run_size, parse_step
+    from ..simulate import check_azimuth_step, check_run_size, check_step_count, parse_step
     from ..trim import FlightCondition
-    resolve_mu(args, load_helicopter(args.helicopter))
+    heli = load_helicopter(args.helicopter)
+    resolve_mu(args, heli)
     try:
         steps = tuple(parse_step(s) for s in args.step)
         FlightCondition(mu=args.mu, turn_rate=math.radians(args.turn_rate))
         check_run_size(args.duration, args.comm_step, "--comm-step")
         check_azimuth_step(args.azimuth_step)
+        check_step_count(args.duration, math.radians(args.azimuth_step)
+                         / heli.main_rotor.angular_speed, args.azimuth_step)
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     return Case("fmu-run", args.inflow, args.mu, math.radians(args.turn_rate),

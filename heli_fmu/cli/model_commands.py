@@ -129,7 +129,8 @@ def cmd_simulate(args) -> int:
     import numpy as np
 
     from ..results_io import open_table
-    from ..simulate import COLUMNS, check_run_size, iter_chunks, parse_step, time_step
+    from ..simulate import (COLUMNS, check_run_size, check_step_count, iter_chunks,
+                            parse_step, time_step)
     try:
         steps = [parse_step(s) for s in args.step]
     except ValueError as exc:
@@ -141,6 +142,7 @@ def cmd_simulate(args) -> int:
         check_run_size(args.duration, min(h, args.duration) if interval is None else interval,
                        "--output-interval (default: the integration step)"
                        if interval is None else "--output-interval")
+        check_step_count(args.duration, h, args.azimuth_step)
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     with open_table(args.output, COLUMNS, background=True) as writer:

@@ -10,9 +10,11 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from cli_helpers import run_cli
@@ -222,3 +224,124 @@ def test_closed_stdout_is_an_error(tmp_path):
     p = shell("$H trim >&-", tmp_path)
     assert p.returncode == 2
     assert "standard output is closed" in one_line(p.stderr)
+
+
+# --- 9. long native runs: a bound on the work, signals acted on, stale temporary files ------
+
+def test_too_many_integration_steps_is_refused(tmp_path):
+    """In a child with a timeout: a version without the limit runs for hours."""
+    out = tmp_path / "o.csv"
+    p = cli("simulate", "--azimuth-step", "0.01", "--duration", "3600",
+            "--output-interval", "100", "--output", out, timeout=30)
+    assert p.returncode == 2, p.stderr[-2000:]
+    assert "integration steps, more than the limit of 50000000 steps" in one_line(p.stderr)
+    p = cli("fmu-run", tmp_path / "never-opened.fmu", "--azimuth-step", "0.01", "--duration",
+            "3600", "--comm-step", "1", "--output", out, timeout=30)
+    assert p.returncode == 2 and "more than the limit of 50000000 steps" in one_line(p.stderr)
+    assert list(tmp_path.iterdir()) == []
+
+
+def _simulate_rows(monkeypatch, chunk_steps, interval):
+    from heli_fmu import simulate
+    from heli_fmu.model import HelicopterModel
+    from heli_fmu.trim import FlightCondition
+    monkeypatch.setattr(simulate, "CHUNK_STEPS", chunk_steps)
+    model = HelicopterModel(inflow="dynamic")
+    op = model.trim(FlightCondition(mu=0.1))
+    blocks = list(simulate.iter_chunks(model, op, 0.1, 0.5, "rk4",
+                                       [simulate.Step("theta_1s", 0.01, 0.031)], interval))
+    return len(blocks), np.concatenate([np.column_stack(b) for b in blocks])
+
+
+def test_compiled_calls_are_bounded_in_steps(monkeypatch):
+    """The march runs in calls of at most CHUNK_STEPS steps: cut at output points the rows
+    are the same bits; intervals cut inside (7 steps of 38) agree to rounding."""
+    n_whole, whole = _simulate_rows(monkeypatch, 10 ** 9, 0.01)
+    n_points, at_points = _simulate_rows(monkeypatch, 80, 0.01)
+    n_inside, inside = _simulate_rows(monkeypatch, 7, 0.01)
+    assert n_whole == 1 and n_points > 4 and n_inside > n_points
+    assert np.array_equal(whole, at_points)
+    assert whole.shape == inside.shape and np.array_equal(whole[:, 0], inside[:, 0])
+    scale = np.maximum(np.abs(whole).max(axis=0), 1e-3)
+    assert np.max(np.abs(inside - whole) / scale) < 1e-12
+
+
+def _wait_for(predicate, timeout):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+LONG_RUN = ["simulate", "--azimuth-step", "0.01", "--duration", "60", "--output-interval",
+            "10"]     # 1.1e7 steps, a few minutes; 10 s between rows (2e6 steps)
+
+
+def test_sigint_during_a_long_interval_is_acted_on_within_a_second(tmp_path):
+    """Rows into a pipe: the first row comes from the first compiled call; Ctrl-C then
+    ends the run (exit 130) within about a second, not at the end of the interval."""
+    child = subprocess.Popen([sys.executable, "-m", "heli_fmu.cli", *LONG_RUN, "--output",
+                              "-"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True, cwd=tmp_path, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    try:
+        assert child.stdout.readline().startswith("time,u,")
+        rows = []
+        reader = threading.Thread(target=lambda: rows.append(child.stdout.readline()),
+                                  daemon=True)
+        reader.start()
+        reader.join(90)
+        assert rows and rows[0].startswith("0.0,"), "no row from a first bounded call"
+        t0 = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        code = child.wait(30)
+        elapsed = time.monotonic() - t0
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert code == 130, child.stderr.read()[-2000:]
+    assert elapsed < 3.0, elapsed
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sigkill_leaves_a_temporary_file_the_next_run_removes(capsys, tmp_path):
+    out = tmp_path / "run.csv"
+    child = subprocess.Popen([sys.executable, "-m", "heli_fmu.cli", *LONG_RUN, "--output",
+                              out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        assert _wait_for(lambda: any(tmp_path.glob(".run.csv.*.tmp")), 90)
+        child.kill()
+        child.wait(30)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    (stale,) = tmp_path.glob(".run.csv.*.tmp")
+    old = time.time() - 120
+    os.utime(stale, (old, old))
+    code, _, err = run_cli(capsys, *SHORT, "--output", out)
+    assert code == 0, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv"]
+
+
+def test_only_a_dead_runs_temporary_file_is_removed(capsys, tmp_path):
+    import fcntl
+    old = time.time() - 120
+    names = {"dead": ".o.csv.abcdefgh.tmp", "held": ".o.csv.ijklmnop.tmp",
+             "young": ".o.csv.qrstuvwx.tmp", "other": ".o.csv.notours.tmp",
+             "longer": ".o.csv.old.abcdefgh.tmp"}
+    for key, name in names.items():
+        (tmp_path / name).write_text("x\n")
+        if key != "young":
+            os.utime(tmp_path / name, (old, old))
+    held = open(tmp_path / names["held"])
+    try:
+        fcntl.flock(held, fcntl.LOCK_EX)      # a live run holds its file
+        code, _, err = run_cli(capsys, *SHORT, "--output", tmp_path / "o.csv")
+        assert code == 0, err
+    finally:
+        held.close()
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert left == sorted(["o.csv", *(n for k, n in names.items() if k != "dead")])
