@@ -14,7 +14,7 @@ from .. import conventions as C
 from .errors import CLIError
 from .model_commands import add_speed_args, resolve_mu, say
 from .progress import Progress
-from .types import finite, in_range, inflow_model, output_path, positive
+from .types import INFLOW_HELP, finite, in_range, inflow_model, output_path, positive
 
 
 def case_from_args(args):
@@ -142,14 +142,14 @@ def add_commands(sub) -> None:
 
     p = sub.add_parser("fmu-run", help="run the FMU (fmpy) for trim-held step inputs, to CSV")
     p.add_argument("fmu", help="the FMU, e.g. dist/Helicopter.fmu")
-    p.add_argument("--inflow", type=inflow_model, default="dynamic",
-                   help="uniform, drees, updated-drees or dynamic (default dynamic)")
+    p.add_argument("--inflow", type=inflow_model, default="dynamic", help=INFLOW_HELP)
     add_speed_args(p)
     p.add_argument("--turn-rate", type=finite, default=0.0, metavar="DEG_PER_S",
                    help="steady coordinated turn rate, deg/s (+ right)")
     p.add_argument("--azimuth-step", type=positive, default=0.5, metavar="DEG",
                    help="integration step as an azimuth increment, degrees")
-    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4")
+    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4",
+                   help="explicit Euler or classical RK4")
     add_fmu_helicopter_arg(p)
     p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
                    help="step input added to the trim control, e.g. theta_0=1.0@0.5 "

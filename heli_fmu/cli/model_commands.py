@@ -9,7 +9,8 @@ import sys
 
 from .. import conventions as C
 from .errors import CLIError
-from .types import KNOT, finite, in_range, inflow_model, non_negative, output_path, positive
+from .types import (INFLOW_HELP, KNOT, finite, in_range, inflow_model, non_negative,
+                    output_path, positive)
 
 
 def say(args, text: str) -> None:
@@ -37,8 +38,7 @@ def add_helicopter_arg(p) -> None:
 
 def add_flight_args(p, default_inflow: str = "drees") -> None:
     add_speed_args(p)
-    p.add_argument("--inflow", type=inflow_model, default=default_inflow,
-                   help="uniform, drees, updated-drees or dynamic")
+    p.add_argument("--inflow", type=inflow_model, default=default_inflow, help=INFLOW_HELP)
     p.add_argument("--turn-rate", type=finite, default=0.0, metavar="DEG_PER_S",
                    help="steady coordinated turn rate, deg/s (+ right)")
     add_helicopter_arg(p)
@@ -229,8 +229,10 @@ def add_commands(sub) -> None:
     from ..simulate import MAX_DURATION, MAX_OUTPUT_ROWS
     p.add_argument("--duration", type=in_range(0.0, MAX_DURATION, "s"), default=5.0,
                    help=f"seconds (at most {MAX_DURATION:g})")
-    p.add_argument("--azimuth-step", type=positive, default=0.5, help="degrees")
-    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4")
+    p.add_argument("--azimuth-step", type=positive, default=0.5,
+                   help="integration step as an azimuth increment, degrees (0.01 to 30)")
+    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4",
+                   help="explicit Euler or classical RK4")
     p.add_argument("--output-interval", type=positive, default=None,
                    help="seconds between CSV rows (default: every integration step); not "
                         f"longer than the duration, at most {MAX_OUTPUT_ROWS} rows")
@@ -241,7 +243,8 @@ def add_commands(sub) -> None:
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("reproduce", help="the paper's tables and figures into results/")
-    p.add_argument("--output", default="results")
+    p.add_argument("--output", default="results", metavar="DIR",
+                   help="output folder (created)")
     p.add_argument("--quick", action="store_true", help="short runs (smoke test)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_reproduce)

@@ -21,6 +21,25 @@ NEGATIVE_NUMBER = re.compile(
 KNOT = C.KNOT
 
 
+#: --inflow's help: every spelling inflow_model takes
+INFLOW_HELP = ("uniform, drees, updated-drees (or updated_drees) or dynamic, in any case "
+               "(Dynamic, DREES)")
+
+
+class DefaultsHelpFormatter(argparse.HelpFormatter):
+    """Every option's help ends with its default, ``(default: X)``, unless the help says
+    it already or the option has none (None, False, an empty list)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        d = action.default
+        if (not action.option_strings or d is None or d is False or d == []
+                or d is argparse.SUPPRESS or text is argparse.SUPPRESS
+                or "%(default)" in text or re.search(r"\bdefault\b", text)):
+            return text
+        return f"{text} (default: %(default)s)" if text else "(default: %(default)s)"
+
+
 class OneLineParser(argparse.ArgumentParser):
     """argparse that reports a usage error in one line, exit status 2, and takes negative
     numbers (-1e9, -inf) as values.
@@ -32,6 +51,7 @@ class OneLineParser(argparse.ArgumentParser):
     unknown option; users would have to type ``--turn-rate=-1e9``."""
 
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", DefaultsHelpFormatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
 

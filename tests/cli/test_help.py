@@ -1,0 +1,64 @@
+"""Every --help: each option's default is shown, and --inflow names every spelling it
+takes (issue 25)."""
+
+from __future__ import annotations
+
+import argparse
+
+import pytest
+
+from heli_fmu.cli import build_parser
+from heli_fmu.cli.types import inflow_model
+
+
+def subcommands():
+    ap = build_parser()
+    (sub,) = [a for a in ap._actions if isinstance(a, argparse._SubParsersAction)]
+    return sub.choices
+
+
+def shown(default) -> tuple[str, ...]:
+    if isinstance(default, float):
+        return (repr(default), f"{default:g}")
+    return (str(default),)
+
+
+def test_every_default_is_in_the_help():
+    missing = []
+    for name, parser in subcommands().items():
+        for action in parser._actions:
+            d = action.default
+            if not action.option_strings or d in (None, False, [], argparse.SUPPRESS):
+                continue
+            formatter = parser._get_formatter()
+            text = formatter._expand_help(action) if action.help else ""
+            text = " ".join(text.split())
+            if not any(f"default: {s}" in text or f"default {s}" in text
+                       for s in shown(d)):
+                missing.append(f"{name} {action.option_strings[0]} (default {d!r}): {text!r}")
+    assert missing == []
+
+
+@pytest.mark.parametrize("command", ["trim", "linearize", "simulate", "hq", "fmu-run"])
+def test_inflow_help_names_every_accepted_spelling(command):
+    parser = subcommands()[command]
+    (action,) = [a for a in parser._actions if "--inflow" in a.option_strings]
+    text = " ".join(parser._get_formatter()._expand_help(action).split())
+    for spelling in ("uniform", "drees", "updated-drees", "updated_drees", "dynamic"):
+        assert spelling in text
+        assert inflow_model(spelling)
+    assert "any case" in text and inflow_model("Dynamic") == "dynamic"
+
+
+@pytest.mark.parametrize("command,option,default", [
+    ("trim", "--inflow", "drees"), ("simulate", "--inflow", "dynamic"),
+    ("simulate", "--duration", "5.0"), ("simulate", "--azimuth-step", "0.5"),
+    ("simulate", "--integrator", "rk4"), ("reproduce", "--output", "results"),
+    ("hq", "--inflow", "dynamic"), ("linearize", "--inflow", "drees"),
+])
+def test_the_issues_options_show_their_default(capsys, command, option, default):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args([command, "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    start = out.index(f" {option} ", out.index("options:"))
+    assert f"(default: {default})" in out[start:start + 400]
