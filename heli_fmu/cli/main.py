@@ -23,7 +23,11 @@ def main(argv=None) -> int:
     (heli_fmu.cli.errors)."""
     ap = build_parser()
     try:
-        args = ap.parse_args(argv)
+        args, extra = ap.parse_known_args(argv)
+        if extra and getattr(args, "command", None) == "ecos":
+            args.ecos_args = [*extra, *args.ecos_args]      # e.g. ecos --help: Ecos' own
+        elif extra:
+            ap.error(f"unrecognized arguments: {' '.join(extra)}")
     except SystemExit as exc:
         return int(exc.code or 0)
     return run_command(args.func, args)

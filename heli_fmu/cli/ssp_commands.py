@@ -5,8 +5,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import sys
+import tempfile
 from pathlib import Path
 
+from .errors import CLIError
 from .model_commands import say
 from .types import in_range, output_path
 
@@ -26,9 +30,65 @@ def cmd_ssp_run(args) -> int:
     return 0
 
 
+#: Ecos options that name a file: made absolute when the runner runs in another folder
+ECOS_PATH_OPTIONS = ("--path", "--csvConfig", "--chartConfig", "--scenarioConfig")
+ECOS_USAGE = ("usage: heli-fmu ecos [--output FILE.csv] ECOS_COMMAND [ECOS_OPTIONS]\n"
+              "  --output FILE.csv  write the CSV of `ecos simulate` there (without it no CSV "
+              "is written:\n                     Ecos would write <case>.csv into the current "
+              "folder)\nEcos' own help follows.\n")
+
+
+def _absolute_paths(ecos_args: list[str]) -> list[str]:
+    out, i = [], 0
+    while i < len(ecos_args):
+        a = ecos_args[i]
+        name, eq, value = a.partition("=")
+        if name in ECOS_PATH_OPTIONS and eq:
+            a = f"{name}={os.path.abspath(value)}"
+        elif a in ECOS_PATH_OPTIONS and i + 1 < len(ecos_args):
+            out.append(a)
+            i += 1
+            a = os.path.abspath(ecos_args[i])
+        out.append(a)
+        i += 1
+    return out
+
+
 def cmd_ecos(args) -> int:
+    """Ecos' runner with its libraries found. Output only where asked: ``ecos simulate``
+    writes no CSV without --output (Ecos' --noCsv); with --output FILE.csv the runner runs
+    in a temporary folder beside FILE.csv and the CSV it writes replaces FILE.csv."""
+    from ..atomic import check_output_path
     from ..ssp import ecos
-    return ecos.run(args.ecos_args).returncode
+    ecos_args = list(args.ecos_args)
+    if not ecos_args or "-h" in ecos_args or "--help" in ecos_args:
+        sys.stdout.write(ECOS_USAGE)
+        sys.stdout.flush()
+        return ecos.run(ecos_args or ["--help"]).returncode
+    simulate = ecos_args[0] == "simulate" and "--noCsv" not in ecos_args
+    if args.output is None:
+        if simulate:
+            ecos_args.append("--noCsv")
+            print("heli-fmu ecos: no CSV written (give heli-fmu ecos --output FILE.csv "
+                  "simulate ...)", file=sys.stderr)
+        return ecos.run(ecos_args).returncode
+    if not simulate:
+        raise CLIError("--output is for `heli-fmu ecos --output FILE.csv simulate ...` "
+                       "(without --noCsv)")
+    target = check_output_path(args.output)
+    if target is None:
+        raise CLIError("--output: give a file name for Ecos' CSV")
+    with tempfile.TemporaryDirectory(prefix=".heli_fmu_ecos.", dir=target.parent) as work:
+        code = ecos.run(_absolute_paths(ecos_args), cwd=work).returncode
+        if code != 0:
+            return code
+        csvs = sorted(Path(work).glob("*.csv"))
+        if len(csvs) != 1:
+            raise CLIError(f"Ecos wrote {len(csvs)} CSV files, expected one: "
+                           f"{', '.join(p.name for p in csvs) or 'none'}")
+        os.replace(csvs[0], target)
+    say(args, f"wrote {args.output} (Ecos' CSV, {csvs[0].name})")
+    return 0
 
 
 def cmd_ssp_build(args) -> int:
@@ -67,6 +127,9 @@ def add_commands(sub) -> None:
     p = sub.add_parser("ecos", help="run Ecos' command-line runner (ecospy) with its "
                                     "libraries found, e.g. ecos simulate --path X.ssp ...",
                        add_help=False)
+    p.add_argument("--output", type=output_path, default=None, metavar="FILE.csv",
+                   help="where `ecos simulate` writes its CSV (before the Ecos command; "
+                        "without it no CSV is written)")
     p.add_argument("ecos_args", nargs=argparse.REMAINDER,
                    help="arguments for ecos (try: heli-fmu ecos --help)")
     p.set_defaults(func=cmd_ecos)

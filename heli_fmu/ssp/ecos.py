@@ -88,5 +88,7 @@ def environment(base=None) -> dict:
 
 
 def run(args, **kwargs) -> subprocess.CompletedProcess:
-    """Run ``ecos ARGS`` (subprocess.run keyword arguments pass through)."""
-    return subprocess.run([str(command()), *map(str, args)], env=environment(), **kwargs)
+    """Run ``ecos ARGS`` (subprocess.run keyword arguments pass through); its name in its
+    own messages (argv[0]) is ``heli-fmu ecos``, not the path of a temporary copy."""
+    return subprocess.run(["heli-fmu ecos", *map(str, args)], executable=str(command()),
+                          env=environment(), **kwargs)

@@ -62,3 +62,61 @@ def test_the_issues_options_show_their_default(capsys, command, option, default)
     out = " ".join(capsys.readouterr().out.split())
     start = out.index(f" {option} ", out.index("options:"))
     assert f"(default: {default})" in out[start:start + 400]
+
+
+# --- heli-fmu ecos: its help, and outputs only where asked ------------------------------
+
+def test_ecos_help_is_the_runners_without_a_temporary_path(capfd):
+    from heli_fmu.cli import main
+    assert main(["ecos", "--help"]) == 0
+    out = capfd.readouterr().out
+    assert out.startswith("usage: heli-fmu ecos [--output FILE.csv]")
+    assert "Usage: heli-fmu ecos" in out and "Subcommands:" in out
+    assert main(["ecos", "simulate", "--help"]) == 0
+    out = capfd.readouterr().out
+    assert "Usage: heli-fmu ecos simulate" in out and "heli_fmu_ecos_" not in out
+
+
+FAKE_ECOS = """#!/bin/sh
+echo "$@" > "$ARGS_FILE"
+echo "time,x" > case.csv
+"""
+
+
+@pytest.fixture
+def fake_ecos(tmp_path, monkeypatch):
+    from heli_fmu.ssp import ecos
+    exe = tmp_path / "bin" / "ecos"
+    exe.parent.mkdir()
+    exe.write_text(FAKE_ECOS)
+    exe.chmod(0o755)
+    monkeypatch.setattr(ecos, "command", lambda: exe)
+    monkeypatch.setenv("ARGS_FILE", str(tmp_path / "args.txt"))
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    return tmp_path
+
+
+def test_ecos_simulate_writes_no_csv_unless_asked(capsys, fake_ecos):
+    from cli_helpers import run_cli
+    code, _, err = run_cli(capsys, "ecos", "simulate", "--path", "x.ssp", "--stepSize", "0.01")
+    assert code == 0
+    assert "--noCsv" in (fake_ecos / "args.txt").read_text().split()
+    assert "no CSV written" in err
+
+
+def test_ecos_output_is_where_asked(capsys, fake_ecos):
+    from cli_helpers import run_cli
+    out = fake_ecos / "results" / "e.csv"
+    out.parent.mkdir()
+    code, stdout, err = run_cli(capsys, "ecos", "--output", out, "simulate", "--path",
+                                "x.ssp", "--stepSize", "0.01")
+    assert code == 0, err
+    assert out.read_text() == "time,x\n"
+    args = (fake_ecos / "args.txt").read_text().split()
+    assert "--noCsv" not in args and args[args.index("--path") + 1] == str(
+        fake_ecos / "work" / "x.ssp")
+    assert list((fake_ecos / "work").iterdir()) == []
+    assert sorted(p.name for p in out.parent.iterdir()) == ["e.csv"]
+    assert f"wrote {out}" in stdout

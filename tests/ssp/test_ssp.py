@@ -237,7 +237,8 @@ def test_ecos_runs_the_archive_like_libcosim(ssp_dist, tmp_path):
     name = "fig11_lateral_cyclic_mu010_updated_drees"
     work = tmp_path / "ecos_out"
     work.mkdir()
-    p = heli_fmu_cli("ecos", "simulate", "--path", ssp_dist / f"{name}.ssp", "--stepSize",
+    p = heli_fmu_cli("ecos", "--output", work / f"{name}.csv", "simulate", "--path",
+                     ssp_dist / f"{name}.ssp", "--stepSize",
                      "0.01", "--stopTime", "1", "--parameterSet", name, "-l", "warn",
                      cwd=work)
     assert p.returncode == 0, p.stdout + p.stderr
