@@ -88,14 +88,20 @@ def _model_and_trim(args):
 def cmd_trim(args) -> int:
     model, op = _model_and_trim(args)
     d = op.as_dict()
+    heli = model.helicopter
+    d["helicopter"] = heli.name
+    d["speed_kt"] = d["mu"] * heli.main_rotor.tip_speed / KNOT
     if args.json:
         print(json.dumps(d))
     else:
-        print(f"trim, {d['inflow']} inflow, mu = {d['mu']:g}, turn rate "
-              f"{d['turn_rate_deg_s']:g} deg/s ({op.iterations} iterations, "
-              f"residual {op.residual:.2e})")
+        print(f"trim of {heli.name}, {d['inflow']} inflow, mu = {d['mu']:.4g} "
+              f"({d['speed_kt']:.4g} kt), turn rate {d['turn_rate_deg_s']:g} deg/s "
+              f"({op.iterations} iterations, residual {op.residual:.2e})")
         for k, v in {**d["controls_deg"], **d["attitude_deg"]}.items():
             print(f"  {k:9s} {v:9.4f} deg")
+        for k, label in (("main_rotor_power_W", "P_mr"), ("tail_rotor_power_W", "P_tr"),
+                         ("total_power_W", "P_total")):
+            print(f"  {label:9s} {d[k] / 1000:9.2f} kW")
     return 0
 
 
