@@ -3,6 +3,7 @@ as a report folder (hq.json, hq.md, Bode, bandwidth and quickness charts)."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from .errors import CLIError
@@ -20,7 +21,8 @@ def cmd_hq(args) -> int:
     result = assess_and_write(model, cond, args.output, fmu=args.fmu,
                               boundaries=args.boundaries, rotor_linear=rotor_linear,
                               progress=not args.quiet)
-    say(args, f"wrote {args.output}/ (hq.json, hq.md, bode.png, bandwidth.png, quickness.png)"
+    folder = os.path.join(args.output, "")          # one / at the end, as given or added
+    say(args, f"wrote {folder} (hq.json, hq.md, bode.png, bandwidth.png, quickness.png)"
               f" in {result['timing_s']['total']:.0f} s")
     return 0
 
