@@ -418,12 +418,26 @@ def _inflow_rows(block):
     return [(k, v) for k, v in block.items() if k != "azimuth_step_deg"]
 
 
+def accuracy_line(integrator: str, a: dict) -> str:
+    """One integrator's accuracy result (accuracy()) as a line; when none of the steps
+    tried is within 1 % (a quick run tries few), it says so and gives the best one."""
+    head = f"accuracy {integrator:5s}: coarsest azimuth step within 1 % of the 0.1 deg " \
+           f"reference: "
+    if a["coarsest_accurate_step_deg"] is not None:
+        return head + f"{a['coarsest_accurate_step_deg']} deg"
+    errors = a["worst_relative_error_by_step"]
+    if not errors:
+        return head + "none (no step tried)"
+    best, err = min(errors.items(), key=lambda kv: kv[1])
+    return head + (f"none of the steps tried ({', '.join(errors)} deg) is; the best, "
+                   f"{best} deg, is within {100 * err:.3g} %")
+
+
 def format_table(r: dict) -> str:
     lines = [f"machine: {r['machine']['platform']}, {r['machine']['cpus']} cpus, "
              f"Python {r['machine']['python']}", f"case: {r['case']}", ""]
     for integ, a in r["accuracy"].items():
-        lines.append(f"accuracy {integ:5s}: coarsest azimuth step within 1 % of the 0.1 deg "
-                     f"reference: {a['coarsest_accurate_step_deg']} deg")
+        lines.append(accuracy_line(integ, a))
     lines.append("")
     lines.append("native: the 10 s response alone (outputs every 0.01 s), and the job: trim "
                  "+ response")
