@@ -5,6 +5,8 @@
 - 1: the model or the FMU could not do it, the same one line (TrimError,
   SimulationDiverged, LinearisationError, FMURunError, SSPRunError, and a build that
   failed: BuildError, SSPBuildError);
+- 2 also for a command whose extra is not installed: one line naming the pip command
+  (``heli_fmu.extras``);
 - 141 (128 + SIGPIPE), nothing printed: the reader of standard output went away
   (``| head -1``), as for any Unix tool; a closed standard output (``>&-``) is refused
   with exit status 2 before the command runs;
@@ -16,6 +18,8 @@ from __future__ import annotations
 
 import signal
 import sys
+
+from ..extras import missing_extra_message
 
 
 class CLIError(Exception):
@@ -34,9 +38,9 @@ class Terminated(BaseException):
 def error_classes() -> tuple[tuple, tuple]:
     """(exit status 2 classes, exit status 1 classes). Imported here, when a command runs,
     so that ``heli-fmu --help`` loads no numerical code."""
-    from .. import linearize, simulate, trim
-    from ..atomic import OutputError
-    from ..config import ConfigError
+    from ..solvers import linearize, simulate, trim
+    from ..output.atomic import OutputError
+    from ..data.config import ConfigError
     from ..fmu.build import BuildError
     from ..fmu.harness import FMURunError
     from ..ssp.ecos import EcosUnavailable
@@ -87,28 +91,39 @@ def run_command(func, args) -> int:
         print("heli-fmu: error: standard output is closed: the command's output would be "
               "lost (give it a file or a pipe, e.g. >/dev/null)", file=sys.stderr)
         return 2
-    bad_input, failed = error_classes()
-    with signals_raise():
-        try:
-            code = func(args)
-            sys.stdout.flush()           # a reader that went away is seen here, not at exit
-            return code
-        except BrokenPipeError as exc:
-            if stdout_is_broken():
-                _quiet_stdout()
-                return BROKEN_PIPE
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            return 2
-        except failed as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            return 1
-        except bad_input as exc:
-            print(f"heli-fmu: error: {exc}", file=sys.stderr)
-            return 2
-        except KeyboardInterrupt:
-            return 130
-        except Terminated as exc:
-            return 128 + exc.signum
+    try:
+        bad_input, failed = error_classes()
+        with signals_raise():
+            return _run(func, args, bad_input, failed)
+    except ImportError as exc:
+        message = missing_extra_message(exc, f"heli-fmu {getattr(args, 'command', '')}")
+        if message is None:
+            raise
+        print(f"heli-fmu: error: {message}", file=sys.stderr)
+        return 2
+
+
+def _run(func, args, bad_input, failed) -> int:
+    try:
+        code = func(args)
+        sys.stdout.flush()               # a reader that went away is seen here, not at exit
+        return code
+    except BrokenPipeError as exc:
+        if stdout_is_broken():
+            _quiet_stdout()
+            return BROKEN_PIPE
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 2
+    except failed as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 1
+    except bad_input as exc:
+        print(f"heli-fmu: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    except Terminated as exc:
+        return 128 + exc.signum
 
 
 class signals_raise:

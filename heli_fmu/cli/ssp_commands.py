@@ -18,7 +18,7 @@ from .types import in_range, output_path
 def cmd_ssp_run(args) -> int:
     """Exit status 2 for a bad archive or a value an FMU refuses (SSPError), 1 when the
     simulation fails (SSPRunError, the FMU's reason in the message)."""
-    from ..atomic import check_output_path
+    from ..output.atomic import check_output_path
     from ..ssp import runner
     check_output_path(args.output)        # an unwritable path fails before the run
     result = runner.run(args.archive, args.step_size, args.duration, args.helicopter)
@@ -58,7 +58,7 @@ def cmd_ecos(args) -> int:
     """Ecos' runner with its libraries found. Output only where asked: ``ecos simulate``
     writes no CSV without --output (Ecos' --noCsv); with --output FILE.csv the runner runs
     in a temporary folder beside FILE.csv and the CSV it writes replaces FILE.csv."""
-    from ..atomic import check_output_path
+    from ..output.atomic import check_output_path
     from ..ssp import ecos
     ecos_args = list(args.ecos_args)
     if not ecos_args or "-h" in ecos_args or "--help" in ecos_args:
@@ -105,9 +105,9 @@ def cmd_ssp_build(args) -> int:
 
 def add_commands(sub) -> None:
     """ssp-run, ecos and ssp-build."""
-    from ..config import helicopter_names
+    from ..data.config import helicopter_names
     from ..fmu.interface import MAX_COMMUNICATION_STEP, MIN_COMMUNICATION_STEP
-    from ..simulate import MAX_DURATION
+    from ..solvers.simulate import MAX_DURATION
     p = sub.add_parser("ssp-run", help="simulate an SSP archive with libcosim, to CSV")
     p.add_argument("archive", help="dist/<case>.ssp (or an SSP folder, or its .ssd)")
     p.add_argument("--output", required=True, type=output_path,

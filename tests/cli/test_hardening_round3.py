@@ -91,7 +91,7 @@ def test_flap_set_c_checks_ranges_first(capsys, tmp_path):
 
 
 def test_flap_set_range_checks_through_a_sweep_spec(tmp_path):
-    from heli_fmu.config import ConfigError
+    from heli_fmu.data.config import ConfigError
     from heli_fmu.sweep.spec import load_spec
     (tmp_path / "h.toml").write_text(edit((DATA / "lynx.toml").read_text(), "main_rotor",
                                           "hinge_offset", "1.0"))
@@ -208,7 +208,7 @@ def test_fmu_run_reader_gone_is_quiet(tmp_path):
     script = (
         "import sys, numpy as np\n"
         "from heli_fmu.cli import errors, main\n"
-        "from heli_fmu.atomic import open_output, CSVWriter\n"
+        "from heli_fmu.output.atomic import open_output, CSVWriter\n"
         "def func(args):\n"
         "    with open_output('-') as f:\n"
         "        CSVWriter(f, ['a', 'b']).write_all(np.ones((200000, 2)))\n"
@@ -242,9 +242,9 @@ def test_too_many_integration_steps_is_refused(tmp_path):
 
 
 def _simulate_rows(monkeypatch, chunk_steps, interval):
-    from heli_fmu import simulate
+    from heli_fmu.solvers import simulate
     from heli_fmu.model import HelicopterModel
-    from heli_fmu.trim import FlightCondition
+    from heli_fmu.solvers.trim import FlightCondition
     monkeypatch.setattr(simulate, "CHUNK_STEPS", chunk_steps)
     model = HelicopterModel(inflow="dynamic")
     op = model.trim(FlightCondition(mu=0.1))
