@@ -23,14 +23,18 @@ def case_from_args(args):
     uses its tip speed."""
     from ..data.config import load_helicopter
     from ..fmu.harness import Case
-    from ..solvers.simulate import check_azimuth_step, check_run_size, parse_step
+    from ..solvers.simulate import (check_azimuth_step, check_run_size, check_step_count,
+                                    parse_step)
     from ..solvers.trim import FlightCondition
-    resolve_mu(args, load_helicopter(args.helicopter))
+    heli = load_helicopter(args.helicopter)
+    resolve_mu(args, heli)
     try:
         steps = tuple(parse_step(s) for s in args.step)
         FlightCondition(mu=args.mu, turn_rate=math.radians(args.turn_rate))
         check_run_size(args.duration, args.comm_step, "--comm-step")
         check_azimuth_step(args.azimuth_step)
+        check_step_count(args.duration, math.radians(args.azimuth_step)
+                         / heli.main_rotor.angular_speed, args.azimuth_step)
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     return Case("fmu-run", args.inflow, args.mu, math.radians(args.turn_rate),
@@ -145,7 +149,8 @@ def add_commands(sub) -> None:
                    help="steady coordinated turn rate, deg/s (+ right)")
     p.add_argument("--azimuth-step", type=positive, default=0.5, metavar="DEG",
                    help="integration step as an azimuth increment, degrees")
-    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4")
+    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4",
+                   help="explicit Euler or classical RK4")
     add_fmu_helicopter_arg(p)
     p.add_argument("--step", action="append", default=[], metavar="CONTROL=DEG@SECONDS",
                    help="step input added to the trim control, e.g. theta_0=1.0@0.5 "

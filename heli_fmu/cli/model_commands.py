@@ -9,12 +9,16 @@ import sys
 
 from ..physics import conventions as C
 from .errors import CLIError
-from .types import KNOT, finite, in_range, inflow_model, non_negative, output_path, positive
+from .types import (INFLOW_HELP, KNOT, finite, in_range, inflow_model, non_negative,
+                    output_path, positive)
 
 
 def say(args, text: str) -> None:
-    """The one-line summary: on stdout, or on stderr when the CSV goes to stdout."""
-    print(text, file=sys.stderr if getattr(args, "output", None) == "-" else sys.stdout)
+    """The one-line summary: on stdout, or on stderr when the CSV goes to stdout (``-``,
+    ``/dev/stdout``)."""
+    from ..output.atomic import names_standard_output
+    to_stdout = names_standard_output(getattr(args, "output", None))
+    print(text, file=sys.stderr if to_stdout else sys.stdout)
 
 
 def add_speed_args(p) -> None:
@@ -34,10 +38,8 @@ def add_helicopter_arg(p) -> None:
 
 def add_inflow_arg(p) -> None:
     """--inflow: a name of the inflow registry, the registry's default."""
-    from ..physics.inflow.registry import DEFAULT_INFLOW, NAMES
-    p.add_argument("--inflow", type=inflow_model, default=DEFAULT_INFLOW,
-                   help=f"{', '.join(NAMES)} (default: {DEFAULT_INFLOW}; any case, '-' for "
-                        "'_')")
+    from ..physics.inflow.registry import DEFAULT_INFLOW
+    p.add_argument("--inflow", type=inflow_model, default=DEFAULT_INFLOW, help=INFLOW_HELP)
 
 
 def add_flight_args(p) -> None:
@@ -92,14 +94,19 @@ def _model_and_trim(args):
 def cmd_trim(args) -> int:
     model, op = _model_and_trim(args)
     d = op.as_dict()
+    heli = model.helicopter
+    d["helicopter"] = heli.name
+    d["speed_kt"] = d["mu"] * heli.main_rotor.tip_speed / KNOT
     if args.json:
         print(json.dumps(d))
     else:
-        print(f"trim, {d['inflow']} inflow, mu = {d['mu']:g}, turn rate "
-              f"{d['turn_rate_deg_s']:g} deg/s ({op.iterations} iterations, "
-              f"residual {op.residual:.2e})")
+        print(f"trim of {heli.name}, {d['inflow']} inflow, mu = {d['mu']:.4g} "
+              f"({d['speed_kt']:.4g} kt), turn rate {d['turn_rate_deg_s']:g} deg/s "
+              f"({op.iterations} iterations, residual {op.residual:.2e})")
         for k, v in {**d["controls_deg"], **d["attitude_deg"]}.items():
             print(f"  {k:9s} {v:9.4f} deg")
+        for name in C.POWER_NAMES:
+            print(f"  {name:9s} {d[name] / 1000:9.2f} kW")
     return 0
 
 
@@ -133,7 +140,8 @@ def cmd_simulate(args) -> int:
     import numpy as np
 
     from ..output.results_io import open_table
-    from ..solvers.simulate import COLUMNS, check_run_size, iter_chunks, parse_step, time_step
+    from ..solvers.simulate import (COLUMNS, check_run_size, check_step_count, iter_chunks,
+                                    parse_step, time_step)
     try:
         steps = [parse_step(s) for s in args.step]
     except ValueError as exc:
@@ -145,6 +153,7 @@ def cmd_simulate(args) -> int:
         check_run_size(args.duration, min(h, args.duration) if interval is None else interval,
                        "--output-interval (default: the integration step)"
                        if interval is None else "--output-interval")
+        check_step_count(args.duration, h, args.azimuth_step)
     except ValueError as exc:
         raise CLIError(str(exc)) from None
     with open_table(args.output, COLUMNS, background=True) as writer:
@@ -231,8 +240,10 @@ def add_commands(sub) -> None:
     from ..solvers.simulate import MAX_DURATION, MAX_OUTPUT_ROWS
     p.add_argument("--duration", type=in_range(0.0, MAX_DURATION, "s"), default=5.0,
                    help=f"seconds (at most {MAX_DURATION:g})")
-    p.add_argument("--azimuth-step", type=positive, default=0.5, help="degrees")
-    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4")
+    p.add_argument("--azimuth-step", type=positive, default=0.5,
+                   help="integration step as an azimuth increment, degrees (0.01 to 30)")
+    p.add_argument("--integrator", choices=C.INTEGRATORS, default="rk4",
+                   help="explicit Euler or classical RK4")
     p.add_argument("--output-interval", type=positive, default=None,
                    help="seconds between CSV rows (default: every integration step); not "
                         f"longer than the duration, at most {MAX_OUTPUT_ROWS} rows")
@@ -243,7 +254,8 @@ def add_commands(sub) -> None:
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("reproduce", help="the paper's tables and figures into results/")
-    p.add_argument("--output", default="results")
+    p.add_argument("--output", default="results", metavar="DIR",
+                   help="output folder (created)")
     p.add_argument("--quick", action="store_true", help="short runs (smoke test)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_reproduce)

@@ -11,6 +11,7 @@ import math
 import re
 
 from ..physics import conventions as C
+from ..physics.inflow.registry import NAMES as INFLOW_NAMES
 
 #: what a negative number looks like on the command line (argparse's own pattern takes
 #: only -1 and -1.5, so "--turn-rate -1e9" or "-inf" would be read as an option)
@@ -19,6 +20,25 @@ NEGATIVE_NUMBER = re.compile(
 
 #: m/s per knot (conventions.KNOT)
 KNOT = C.KNOT
+
+
+#: --inflow's help: every spelling inflow_model takes
+INFLOW_HELP = (", ".join(INFLOW_NAMES) + " (the inflow registry's names; '-' for '_' and "
+               "any case are accepted: updated-drees, Dynamic)")
+
+
+class DefaultsHelpFormatter(argparse.HelpFormatter):
+    """Every option's help ends with its default, ``(default: X)``, unless the help says
+    it already or the option has none (None, False, an empty list)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        d = action.default
+        if (not action.option_strings or d is None or d is False or d == []
+                or d is argparse.SUPPRESS or text is argparse.SUPPRESS
+                or "%(default)" in text or re.search(r"\bdefault\b", text)):
+            return text
+        return f"{text} (default: %(default)s)" if text else "(default: %(default)s)"
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -32,6 +52,7 @@ class OneLineParser(argparse.ArgumentParser):
     unknown option; users would have to type ``--turn-rate=-1e9``."""
 
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", DefaultsHelpFormatter)
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
 

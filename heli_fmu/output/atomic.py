@@ -14,10 +14,13 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import fcntl
 import os
+import re
 import stat
 import sys
 import tempfile
+import time
 import zipfile
 from pathlib import Path
 
@@ -40,6 +43,62 @@ def _temp_prefix(name: str) -> str:
     return "." + os.fsdecode(os.fsencode(name)[:TEMP_NAME_BYTES]) + "."
 
 
+#: a temporary file of ours that nobody holds and that is older than this (s) is a dead
+#: run's (SIGKILL, a crash, a power cut): the next run writing beside it removes it
+STALE_TEMP_S = 60.0
+#: characters tempfile.mkstemp puts between the prefix and the suffix
+_RANDOM_CHARS = 8
+
+
+def _locked_temp(target: Path) -> tuple[int, str]:
+    """(descriptor, path) of a new temporary file beside target, named as _temp_prefix
+    says, with an exclusive flock on it that is held while the descriptor (or a dup of it)
+    is open: a run that is killed releases it, and so its file is seen to be stale. First
+    removes the stale temporary files of the same prefix (remove_stale_temps)."""
+    remove_stale_temps(target)
+    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp",
+                               dir=target.parent)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        pass                                     # a file system without locks: no cleaning
+    return fd, tmp
+
+
+def remove_stale_temps(target: Path) -> list[str]:
+    """Remove the temporary files beside target that a killed run left (a name of
+    _temp_prefix + 8 characters + .tmp, a regular file older than STALE_TEMP_S that no
+    process holds a lock on); the names removed. A live run holds its lock until its file
+    is renamed, so only a dead run's file is removed."""
+    prefix = _temp_prefix(target.name)
+    try:
+        names = os.listdir(target.parent)
+    except OSError:
+        return []
+    removed, now = [], time.time()
+    for name in names:
+        if not (name.startswith(prefix) and name.endswith(".tmp")
+                and len(name) == len(prefix) + _RANDOM_CHARS + len(".tmp")):
+            continue
+        path = os.path.join(target.parent, name)
+        try:
+            fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        except OSError:
+            continue
+        try:
+            st = os.fstat(fd)
+            if not stat.S_ISREG(st.st_mode) or now - st.st_mtime < STALE_TEMP_S:
+                continue
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)    # OSError: a live run's
+            os.unlink(path)
+            removed.append(name)
+        except OSError:
+            continue
+        finally:
+            os.close(fd)
+    return removed
+
+
 def _default_mode() -> int:
     umask = os.umask(0)
     os.umask(umask)
@@ -52,9 +111,7 @@ def atomic_path(path):
     usual permissions from the umask), on any error or signal it is removed."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(path.name), suffix=".tmp",
-                               dir=path.parent)
-    os.close(fd)
+    fd, tmp = _locked_temp(path)          # the descriptor holds the lock until the end
     try:
         yield Path(tmp)
         os.chmod(tmp, _default_mode())
@@ -62,21 +119,72 @@ def atomic_path(path):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        os.close(fd)
 
 
 def is_stdout(path) -> bool:
     return str(path) == STDOUT
 
 
+#: a path that names one of this process's open descriptors (/dev/stdout and /dev/fd/N
+#: lead there): /proc/self/fd/N, /proc/PID/fd/N, /proc/PID/task/TID/fd/N
+_FD_PATH = re.compile(r"/proc/(?:self|thread-self|(\d+))(?:/task/\d+)?/fd/(\d+)")
+
+
+def own_descriptor(path) -> int | None:
+    """The descriptor of this process that ``path`` names (``/dev/stdout``, ``/dev/stderr``,
+    ``/dev/fd/N``, ``/proc/self/fd/N``, or a symlink to one of them), else None. Such a
+    path is the stream already open (a pipe, a terminal, a file opened with ``>>``), which
+    is written in place: opening the path anew would fail for a pipe (its target is no
+    file) and truncate or replace a file the shell opened for appending."""
+    text = os.fspath(path)
+    if text == STDOUT or text == "":
+        return None
+    p = os.path.abspath(text)
+    for _ in range(40):                          # the kernel's limit on a symlink chain
+        p = os.path.join(os.path.realpath(os.path.dirname(p)), os.path.basename(p))
+        m = _FD_PATH.fullmatch(p)
+        if m and (m.group(1) is None or int(m.group(1)) == os.getpid()):
+            return int(m.group(2))
+        if not os.path.islink(p):
+            return None
+        p = os.path.join(os.path.dirname(p), os.readlink(p))
+    return None
+
+
+def names_standard_output(path) -> bool:
+    """Whether writing ``path`` writes this process's standard output (``-``,
+    ``/dev/stdout``): the summary line then goes to stderr."""
+    return path is not None and (is_stdout(path) or own_descriptor(path) == 1)
+
+
+def _check_descriptor(text: str, fd: int) -> None:
+    try:
+        flags = fcntl.fcntl(fd, fcntl.F_GETFL)
+    except OSError:
+        raise OutputError(f"cannot write {text}: descriptor {fd} is not open") from None
+    if flags & os.O_ACCMODE == os.O_RDONLY:
+        raise OutputError(f"cannot write {text}: descriptor {fd} is open for reading only")
+
+
 def check_output_path(path) -> Path | None:
-    """The file that writing ``path`` changes (symlinks followed), or None for stdout.
-    OutputError when it cannot be written: empty, a directory, a missing directory, no
-    permission."""
+    """The file that writing ``path`` changes (symlinks followed), or None for a stream
+    already open: stdout (``-``) or a descriptor of this process (own_descriptor).
+    OutputError when it cannot be written: empty, a directory, a missing directory
+    (also a name ending in ``/`` that is not a directory), no permission, a closed
+    descriptor."""
     text = os.fspath(path) if path is not None else ""
     if text == "":
         raise OutputError("--output is empty: give a file name, or - for standard output")
     if text == STDOUT:
         return None
+    fd = own_descriptor(text)
+    if fd is not None:
+        _check_descriptor(text, fd)
+        return None
+    if text.endswith(os.sep) and not os.path.isdir(text):
+        raise OutputError(f"cannot write {text}: no such directory {text} (a name ending "
+                          f"in {os.sep} is a folder; give a file name)")
     target = Path(os.path.realpath(text))      # follows every symlink (even a dangling one)
     try:
         st = os.stat(target)
@@ -106,12 +214,21 @@ def open_output(path, binary: bool = False):
     stdout) is written in place."""
     target = check_output_path(path)
     mode, newline = ("wb", None) if binary else ("w", "")
-    if target is None:
-        out = sys.stdout.buffer if binary else sys.stdout
+    fd = 1 if is_stdout(path) else own_descriptor(path)
+    if target is None and fd in (1, 2):         # Python's own stream: prints stay in order
+        out = sys.stdout if fd == 1 else sys.stderr
+        if out is None:
+            raise OutputError(f"cannot write {path}: descriptor {fd} is not open")
+        out.flush()
+        out = out.buffer if binary else out
         try:
             yield out
         finally:
             out.flush()
+        return
+    if target is None:                          # another open descriptor: a copy of it
+        with os.fdopen(os.dup(fd), mode, newline=newline) as f:
+            yield f
         return
     try:
         st = os.stat(target)
@@ -126,10 +243,10 @@ def open_output(path, binary: bool = False):
             yield f
         return
     try:
-        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(target.name), suffix=".tmp",
-                                   dir=target.parent)
+        fd, tmp = _locked_temp(target)
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror}") from None
+    lock = os.dup(fd)                     # holds the lock until the file is renamed
     try:
         with os.fdopen(fd, mode, newline=newline) as f:
             yield f
@@ -138,6 +255,7 @@ def open_output(path, binary: bool = False):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        os.close(lock)
 
 
 class CSVWriter:
