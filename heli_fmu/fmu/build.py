@@ -21,7 +21,11 @@ Steps:
    integrator) with its per-user copy in a temporary directory, and the numba cache
    files that run leaves are added to the FMUs' ``resources/heli_fmu``: on the same kind
    of processor the FMU then starts without compiling;
-5. both FMUs are validated as ``fmpy validate`` does; any problem fails the build.
+   and where this package has no compiled kernels that fit (a fresh clone), they are put
+   into it too (``share_kernels``): the SSP build and reproduce then start compiled;
+5. the slave script is imported in a fresh isolated process with the project's and the
+   extras' packages refused unless they come from the FMU (``check_self_contained``);
+6. both FMUs are validated as ``fmpy validate`` does; any problem fails the build.
 
 Run this in its own process: the pythonfmu builder imports the slave script, and an FMU
 loaded later in the same process would reuse those modules.
@@ -131,9 +135,13 @@ def build(output_dir: str | Path = "dist", warm: bool = True, check: bool = True
             compiled = compiled_kernels(Path(cache) / info["hash"] / "heli_fmu")
         for fmu in (main_fmu, osp_fmu):
             add_resources(fmu, compiled, prefix="resources/heli_fmu/")
+        shared = share_kernels(compiled, PACKAGE_DIR)
         echo(f"compiled the kernels and added numba's cache ({len(compiled)} files) to the "
-             f"FMUs")
+             f"FMUs" + (f" and {shared} to this heli_fmu (its core sources are the FMU's)"
+                        if shared else ""))
     if check:
+        echo("checking that the FMU imports from its own resources alone")
+        check_self_contained(main_fmu, SCRIPT.stem)
         echo("validating both FMUs (fmpy)")
         for fmu in (main_fmu, osp_fmu):
             problems = validate(fmu)
@@ -166,6 +174,53 @@ def compiled_kernels(package: Path) -> dict[str, bytes]:
             for p in sorted(package.rglob("__pycache__/*")) if p.suffix in (".nbi", ".nbc")}
 
 
+def _index_stamp(data: bytes):
+    """(numba version, source stamp) of a numba cache index (.nbi), or None."""
+    import io
+    import pickle
+    try:
+        f = io.BytesIO(data)
+        version = pickle.load(f)
+        stamp, _ = pickle.loads(f.read())
+        return version, stamp
+    except Exception:           # not an index numba would read either
+        return None
+
+
+def share_kernels(files: dict[str, bytes], package: Path) -> int:
+    """Put the warm-up's compiled kernels (``compiled_kernels``) into ``package`` where it
+    has none that fit: the bundled core's sources are this package's, so its cache stamp
+    (physics/jit.py) is the same and the package need not compile them a second time (the
+    SSP build and reproduce run it next). An index already there with the current stamp
+    is kept (it may hold other signatures); a missing or stale one is replaced with its
+    data files. Returns the number of files written (0 where the package cannot be
+    written)."""
+    written = 0
+    for rel, data in files.items():
+        if not rel.endswith(".nbi"):
+            continue
+        target = package / rel
+        try:
+            current = target.read_bytes() if target.is_file() else None
+        except OSError:
+            current = None
+        if current is not None and _index_stamp(current) == _index_stamp(data):
+            continue
+        base = rel[:-len(".nbi")]
+        group = {r: d for r, d in files.items()
+                 if r == rel or (r.startswith(base + ".") and r.endswith(".nbc"))}
+        try:
+            for r, d in sorted(group.items(), key=lambda item: item[0].endswith(".nbi")):
+                (package / r).parent.mkdir(parents=True, exist_ok=True)
+                tmp = (package / r).with_name((package / r).name + ".tmp")
+                tmp.write_bytes(d)
+                os.replace(tmp, package / r)     # the index last: never one without data
+                written += 1
+        except OSError:
+            return written
+    return written
+
+
 def add_resources(fmu: Path, files: dict[str, bytes], prefix: str) -> None:
     """Append files to the FMU archive under prefix."""
     with zipfile.ZipFile(fmu, "a", compression=zipfile.ZIP_DEFLATED) as z:
@@ -173,6 +228,54 @@ def add_resources(fmu: Path, files: dict[str, bytes], prefix: str) -> None:
         for rel, data in files.items():
             if prefix + rel not in present:
                 z.writestr(prefix + rel, data)
+
+
+#: run in a fresh, isolated interpreter by check_self_contained: the slave script imports
+#: with every package of the project and its extras refused unless it comes from the
+#: FMU's resources (or the per-user copy the Helicopter script makes of them)
+_SELF_CONTAINED = r"""
+import importlib, importlib.machinery, os, sys
+resources, module, refused, *roots = sys.argv[1:]
+refused = set(refused.split(","))
+roots = [os.path.realpath(r) + os.sep for r in (resources, *roots)]
+class OnlyTheBundle:
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] not in refused:
+            return None
+        spec = importlib.machinery.PathFinder.find_spec(
+            name, path if "." in name else
+            [p for p in sys.path if (os.path.realpath(p) + os.sep).startswith(tuple(roots))])
+        origin = os.path.realpath(spec.origin) if spec is not None and spec.origin else ""
+        if not origin.startswith(tuple(roots)):
+            raise ModuleNotFoundError(f"{name} (not in the FMU's resources)", name=name)
+        return spec
+sys.meta_path.insert(0, OnlyTheBundle())
+sys.path.insert(0, resources)
+importlib.import_module(module)
+print("self-contained")
+"""
+
+
+def check_self_contained(fmu: Path, module: str, refused=("heli_fmu",)) -> None:
+    """BuildError unless the FMU's slave script ``module`` imports in a fresh isolated
+    process from its resources and its declared requirements alone: ``heli_fmu``, the
+    packages of every extra (heli_fmu.extras) and ``refused`` come from the FMU or not at
+    all (pythonfmu is bundled by its builder)."""
+    from ..extras import PACKAGE_EXTRA
+    blocked = sorted({*refused, *PACKAGE_EXTRA, "pythonfmu"})
+    with tempfile.TemporaryDirectory(prefix="heli_fmu_check_") as tmp:
+        with zipfile.ZipFile(fmu) as z:
+            z.extractall(tmp)
+        resources, cache = Path(tmp) / "resources", Path(tmp) / "user_cache"
+        env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+        env["HELI_FMU_CACHE_DIR"] = str(cache)
+        p = subprocess.run([sys.executable, "-I", "-c", _SELF_CONTAINED, str(resources),
+                            module, ",".join(blocked), str(cache)],
+                           capture_output=True, text=True, env=env, timeout=300)
+    if p.returncode != 0 or "self-contained" not in p.stdout:
+        last = (p.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise BuildError(f"{fmu.name} is not self-contained: its {module} does not import "
+                         f"from the FMU alone: {last}")
 
 
 def validate(fmu: Path) -> list[str]:

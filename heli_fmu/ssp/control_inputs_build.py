@@ -12,6 +12,7 @@ from pathlib import Path
 from ..physics import conventions as C
 from ..output.atomic import rewrite_zip
 from ..fmu import loader
+from ..fmu.build import BuildError, check_self_contained
 from .sources import CONTROL_INPUTS, STEP_SIZE, SSPBuildError
 
 SCRIPT = Path(__file__).resolve().parent / "control_inputs_fmu.py"
@@ -84,4 +85,8 @@ def build_control_inputs(dist_dir: Path) -> Path:
     problems = validate_fmu(str(dest))
     if problems:
         raise SSPBuildError(f"{dest}: " + "; ".join(problems))
+    try:
+        check_self_contained(dest, SCRIPT.stem, refused=("heli_fmu", BUNDLE_NAME))
+    except BuildError as exc:
+        raise SSPBuildError(str(exc)) from None
     return dest
