@@ -51,12 +51,18 @@ class LinearModel:
     trim_state: np.ndarray | None = None
 
     @property
+    def outputs(self) -> tuple:
+        """The outputs y (conventions.LINEAR_OUTPUTS): the body states, psi_dot, h_dot."""
+        return C.LINEAR_OUTPUTS
+
+    @property
     def C(self) -> np.ndarray:
-        return np.eye(len(self.states))
+        """The output matrix of y = C x + D u (``output_matrix``; also to_statespace's)."""
+        return self.output_matrix()
 
     @property
     def D(self) -> np.ndarray:
-        return np.zeros((len(self.states), len(self.inputs)))
+        return np.zeros((len(self.outputs), len(self.inputs)))
 
     def eigenvalues(self) -> np.ndarray:
         """Poles sorted by real part (most negative first), conjugates together."""
@@ -123,11 +129,9 @@ class LinearModel:
         """
         from ..extras import require     # only here: keeps the FMU's start-up light
         control = require("control", "a python-control state-space model")
-        Cm = self.output_matrix()
-        return control.ss(self.A.copy(), self.B.copy(), Cm,
-                          np.zeros((Cm.shape[0], len(self.inputs))),
+        return control.ss(self.A.copy(), self.B.copy(), self.C, self.D,
                           states=list(self.states), inputs=list(self.inputs),
-                          outputs=list(C.LINEAR_OUTPUTS), name="heli_fmu_linear")
+                          outputs=list(self.outputs), name="heli_fmu_linear")
 
     def as_dict(self) -> dict:
         return {

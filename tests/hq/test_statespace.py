@@ -57,6 +57,15 @@ def test_rate_outputs_are_the_kinematics_linearised(lin, trim):
     np.testing.assert_allclose(Cm[8:], J, atol=1e-8)
 
 
+def test_c_and_d_are_the_outputs_of_the_state_space_model(lin):
+    """One output matrix: LinearModel.C is to_statespace's, D is zero, for y = Cx + Du."""
+    sys = lin.to_statespace()
+    np.testing.assert_array_equal(lin.C, lin.output_matrix())
+    np.testing.assert_array_equal(np.asarray(sys.C), lin.C)
+    assert lin.D.shape == (len(C.LINEAR_OUTPUTS), 4) and not lin.D.any()
+    assert lin.outputs == C.LINEAR_OUTPUTS
+
+
 def test_without_a_trim_state_the_rates_are_refused(lin):
     from dataclasses import replace
     with pytest.raises(ValueError, match="trim state"):
