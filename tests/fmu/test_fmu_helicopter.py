@@ -156,15 +156,15 @@ def test_state_of_a_named_helicopter_restores_in_another_instance(fmus):
         s.fmu.freeInstance()
 
 
-def test_a_name_that_is_not_utf8_is_fatal_and_the_host_lives_on(fmus):
-    """pythonfmu cannot decode it (its message is a confused AttributeError): Fatal at the
-    set; the loader refuses later calls on that instance, new instances work."""
+def test_a_name_that_is_not_utf8_is_an_error_and_the_host_lives_on(fmus):
+    """The loader refuses a string pythonfmu could not decode (fmi2Error, nothing set:
+    the instance keeps its helicopter and works); new instances work too."""
     from fmpy.fmi2 import fmi2String, fmi2ValueReference
     s = Slave(fmus["main"])
     vr = (fmi2ValueReference * 1)(s.vr["helicopter"])
     assert s.call("fmi2SetString", s.fmu.component, vr, 1,
-                  (fmi2String * 1)(bytes([0xFF, 0x62]))) == FATAL
-    assert s.call("getString", [s.vr["helicopter"]]) == 3        # fmi2Error
+                  (fmi2String * 1)(bytes([0xFF, 0x62]))) == 3     # fmi2Error
+    assert s.fmu.getString([s.vr["helicopter"]]) == [b"paper"]
     s.fmu.freeInstance()
     t = Slave(fmus["main"], name="after")
     assert t.init() is None and t.call("doStep", 0.0, 0.01) is None

@@ -116,8 +116,9 @@ def test_ecos_applies_a_binding_that_names_the_helicopter(ssp_dist, tmp_path):
     Path(archive).rename(ssp)
     work = tmp_path / "ecos_out"
     work.mkdir()
-    p = heli_fmu_cli("ecos", "simulate", "--path", ssp, "--stepSize", "0.01", "--stopTime",
-                     "0.1", "--parameterSet", CASE, "-l", "warn", cwd=work)
+    p = heli_fmu_cli("ecos", "--output", work / f"{ssp.stem}.csv", "simulate", "--path", ssp,
+                     "--stepSize", "0.01", "--stopTime", "0.1", "--parameterSet", CASE,
+                     "-l", "warn", cwd=work)
     assert p.returncode == 0, p.stdout + p.stderr
     with open(work / f"{ssp.stem}.csv", newline="") as f:
         head, first = [next(csv.reader(f)) for _ in range(2)]
