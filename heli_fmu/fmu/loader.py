@@ -91,11 +91,18 @@ def python_info(modules, install_specs) -> str:
     ))
 
 
+#: platforms pythonfmu ships a binary for that the loader is not built or tested for
+UNTESTED_PLATFORMS = ("win64", "win32", "darwin64", "linux32")
+
+
 def install(fmu: Path, model_identifier: str, modules=(), install_specs=(),
             echo=print) -> bool:
     """Put the loader into a built FMU (in place): pythonfmu's binary becomes
-    binaries/linux64/pythonfmu-export.so and the loader takes its name. Returns False
-    (after one line through echo) when the loader cannot be built here."""
+    binaries/linux64/pythonfmu-export.so and the loader takes its name; pythonfmu's
+    other platforms' binaries (win64) are removed: they lack the loader (its Python
+    discovery, the exit fix, the hostile-input guards) and nothing here runs them, so the
+    FMU declares linux64 only. Returns False (after one line through echo) when the
+    loader cannot be built here."""
     try:
         loader = compiled()
     except LoaderUnavailable as exc:
@@ -109,5 +116,6 @@ def install(fmu: Path, model_identifier: str, modules=(), install_specs=(),
             raise ValueError(f"{fmu} already has the loader")
         original = z.read(binary)
     rewrite_zip(fmu, {binary: loader, f"binaries/{PLATFORM}/{INNER}": original,
-                      f"resources/{INFO}": python_info(modules, install_specs).encode()})
+                      f"resources/{INFO}": python_info(modules, install_specs).encode()},
+                drop=tuple(f"binaries/{p}/" for p in UNTESTED_PLATFORMS))
     return True

@@ -299,13 +299,14 @@ def write_csv(path, columns, rows) -> None:
         CSVWriter(f, columns).write_all(rows)
 
 
-def rewrite_zip(path, replace: dict) -> None:
-    """Rewrite a zip archive with some members replaced (name -> bytes) or added."""
+def rewrite_zip(path, replace: dict, drop: tuple = ()) -> None:
+    """Rewrite a zip archive with some members replaced (name -> bytes) or added, and
+    those whose names start with one of ``drop`` left out."""
     path = Path(path)
     with atomic_path(path) as tmp, zipfile.ZipFile(path) as zin, \
             zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zout:
         for info in zin.infolist():
-            if info.filename not in replace:
+            if info.filename not in replace and not info.filename.startswith(tuple(drop)):
                 zout.writestr(info, zin.read(info.filename))
         for name, data in replace.items():
             zout.writestr(name, data)

@@ -66,6 +66,8 @@ def test_fmu_carries_the_package_and_requirements(fmus):
     assert "resources/heli_fmu/fmu/slave.py" in names
     assert "resources/heli_fmu/data/paper_helicopter.toml" in names
     assert "binaries/linux64/Helicopter.so" in names
+    # linux64 only: pythonfmu's win64 DLL has none of the loader's fixes and is untested
+    assert {n.split("/")[1] for n in names if n.startswith("binaries/")} == {"linux64"}
     assert not [n for n in names if n.endswith((".pyc", ".pyo"))]
     # numba's cache of the build's warm-up run, next to the kernel sources
     cache = [n for n in names if "__pycache__" in n]
