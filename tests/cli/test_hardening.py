@@ -18,20 +18,12 @@ from pathlib import Path
 
 import pytest
 
-from cli_helpers import run_cli
+from cli_helpers import SHORT, one_line, run_cli
 from heli_fmu.cli import build_parser
 
 REPO = Path(__file__).resolve().parents[2]
 PAPER = (REPO / "heli_fmu" / "data" / "paper_helicopter.toml").read_text()
-SHORT = ["simulate", "--duration", "0.05", "--output-interval", "0.01"]
 
-
-
-def one_line(err: str) -> str:
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("heli-fmu") and "error:" in lines[0], err
-    return lines[0]
 
 
 def _limit_memory():

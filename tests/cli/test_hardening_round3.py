@@ -17,18 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cli_helpers import run_cli
+from cli_helpers import SHORT, one_line, run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 DATA = REPO / "heli_fmu" / "data"
-SHORT = ["simulate", "--duration", "0.05", "--output-interval", "0.01"]
-
-
-def one_line(err: str) -> str:
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("heli-fmu") and "error:" in lines[0], err
-    return lines[0]
 
 
 def cli(*args, timeout=120, **kw):
