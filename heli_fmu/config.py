@@ -441,16 +441,30 @@ def load_helicopter(name_or_path: str | Path | None = None) -> Helicopter:
 
 
 def _read_text(path: Path) -> str:
+    return read_text_file(path, "helicopter file")
+
+
+def read_text_file(path: str | Path, what: str = "file", error: type = ConfigError) -> str:
+    """The text of a user's input file (helicopter file, sweep spec, boundary file):
+    a regular file (or a device, read up to the cap) of at most MAX_FILE_BYTES, UTF-8;
+    otherwise ``error`` (a ConfigError by default) with one line naming ``what``. A FIFO
+    or socket is refused before it is opened for reading (opening it would wait for a
+    writer)."""
+    import os
+    import stat
     try:
+        mode = os.stat(path).st_mode
+        if not (stat.S_ISREG(mode) or stat.S_ISCHR(mode)):
+            kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
+            raise error(f"cannot read {what} {path}: {kind}")
         with open(path, "rb") as f:
             raw = f.read(MAX_FILE_BYTES + 1)      # a cap: /dev/zero is a "file" too
     except OSError as exc:
-        raise ConfigError(f"cannot read helicopter file {path}: {exc.strerror}") from None
+        raise error(f"cannot read {what} {path}: {exc.strerror}") from None
     if len(raw) > MAX_FILE_BYTES:
-        raise ConfigError(f"helicopter file {path} is larger than the limit of "
-                          f"{MAX_FILE_BYTES} bytes")
+        raise error(f"{what} {path} is larger than the limit of {MAX_FILE_BYTES} bytes")
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ConfigError(f"helicopter file {path} is not UTF-8 text (byte "
-                          f"0x{raw[exc.start]:02x} at offset {exc.start})") from None
+        raise error(f"{what} {path} is not UTF-8 text (byte "
+                    f"0x{raw[exc.start]:02x} at offset {exc.start})") from None

@@ -10,15 +10,20 @@ from .model_commands import add_flight_args, model_and_condition, say
 
 
 def cmd_hq(args) -> int:
+    from ..hq.boundaries import load_boundaries
     from ..hq.report import assess_and_write
     from ..linearize_rotor import linearize_rotor_states
+    from .fmu_commands import check_fmu
     model, cond = model_and_condition(args)
     for flag, path in (("--fmu", args.fmu), ("--boundaries", args.boundaries)):
-        if path is not None and not Path(path).is_file():
+        if path is not None and not Path(path).exists():
             raise CLIError(f"{flag}: no file {path}")
+    # both read and checked before any work (a BoundaryError is bad input: status 2)
+    boundaries = load_boundaries(args.boundaries) if args.boundaries is not None else None
+    fmu = str(check_fmu(args.fmu)) if args.fmu is not None else None
     rotor_linear = None if args.quasi_static_linear else linearize_rotor_states
-    result = assess_and_write(model, cond, args.output, fmu=args.fmu,
-                              boundaries=args.boundaries, rotor_linear=rotor_linear,
+    result = assess_and_write(model, cond, args.output, fmu=fmu,
+                              boundaries=boundaries, rotor_linear=rotor_linear,
                               progress=not args.quiet)
     say(args, f"wrote {args.output}/ (hq.json, hq.md, bode.png, bandwidth.png, quickness.png)"
               f" in {result['timing_s']['total']:.0f} s")

@@ -11,10 +11,12 @@ region are reported as outside, not given a Level the data do not state.
 
 from __future__ import annotations
 
-import tomllib
+import math
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+
+from ..config import ConfigError, read_text_file
 
 NOT_ASSESSED = "Level: not assessed (no boundary data)"
 OUTSIDE = "Level: not assessed (outside every listed boundary)"
@@ -22,10 +24,32 @@ KINDS = ("region", "max", "min")
 BOUNDARY_KEYS = ("metric", "level", "x", "y", "kind", "points", "limit", "applies_to",
                  "source")
 SOURCE_KEYS = ("document", "section", "figure", "table", "note")
+#: the most vertices of one region (the shipped file's have at most 10)
+MAX_POLYGON_POINTS = 1000
 
 
-class BoundaryError(ValueError):
-    """A boundary file is malformed; the message names the boundary and the key."""
+class BoundaryError(ConfigError):
+    """A boundary file is malformed; the message names the boundary and the key (bad
+    input: ``heli-fmu`` exits with status 2, as for a helicopter file)."""
+
+
+def _finite(where: str, key: str, v) -> float:
+    """A finite number (not a bool), else BoundaryError."""
+    try:
+        ok = not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+    except OverflowError:                 # an integer beyond the float range
+        ok = False
+    if not ok:
+        shown = repr(v) if len(repr(v)) <= 40 else repr(v)[:37] + "..."
+        raise BoundaryError(f"{where}: {key} must be a finite number, got {shown}")
+    return float(v)
+
+
+def _text(where: str, key: str, v) -> str:
+    if not isinstance(v, str) or not v or not v.isprintable():
+        raise BoundaryError(f"{where}: {key} must be a non-empty string of printable "
+                            f"characters")
+    return v
 
 
 @dataclass(frozen=True)
@@ -107,11 +131,17 @@ def point_in_polygon(x: float, y: float, points) -> bool:
     return inside
 
 
+def _names(keys) -> str:
+    return ", ".join(sorted(repr(k) if not k.isprintable() else k for k in keys))
+
+
 def _parse(i: int, d: dict) -> Boundary:
     where = f"boundary {i + 1}"
+    if not isinstance(d, dict):
+        raise BoundaryError(f"{where}: expected a table [[boundary]], got {type(d).__name__}")
     unknown = set(d) - set(BOUNDARY_KEYS)
     if unknown:
-        raise BoundaryError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}; valid "
+        raise BoundaryError(f"{where}: unknown key(s) {_names(unknown)}; valid "
                             f"keys are {', '.join(BOUNDARY_KEYS)}")
     for key in ("metric", "level", "x", "kind", "source"):
         if key not in d:
@@ -121,34 +151,49 @@ def _parse(i: int, d: dict) -> Boundary:
         raise BoundaryError(f"{where}: 'source' must be a table")
     unknown = set(src) - set(SOURCE_KEYS)
     if unknown:
-        raise BoundaryError(f"{where}: unknown source key(s) {', '.join(sorted(unknown))}; "
+        raise BoundaryError(f"{where}: unknown source key(s) {_names(unknown)}; "
                             f"valid keys are {', '.join(SOURCE_KEYS)}")
     if not src.get("document") or not src.get("section") or \
             not (src.get("figure") or src.get("table")):
         raise BoundaryError(f"{where}: the source must give its document, section and "
                             "figure or table")
+    source = Source(**{k: _text(where, f"source.{k}", v) for k, v in src.items()})
     kind = d["kind"]
     if kind not in KINDS:
-        raise BoundaryError(f"{where}: kind must be one of {', '.join(KINDS)}, got {kind!r}")
-    if not isinstance(d["level"], int) or d["level"] < 1:
-        raise BoundaryError(f"{where}: level must be an integer >= 1")
-    points, limit = (), None
+        raise BoundaryError(f"{where}: kind must be one of {', '.join(KINDS)}, got "
+                            f"{kind!r:.40}")
+    level = d["level"]
+    if isinstance(level, bool) or not isinstance(level, int) or not 1 <= level <= 9:
+        raise BoundaryError(f"{where}: level must be an integer from 1 to 9")
+    metric, x = _text(where, "metric", d["metric"]), _text(where, "x", d["x"])
+    points, limit, y = (), None, None
     if kind == "region":
         if "y" not in d or "points" not in d:
             raise BoundaryError(f"{where}: a region needs 'y' and 'points'")
-        try:
-            points = tuple((float(p[0]), float(p[1])) for p in d["points"])
-        except (TypeError, ValueError, IndexError):
-            raise BoundaryError(f"{where}: points must be [x, y] pairs") from None
-        if len(points) < 3:
-            raise BoundaryError(f"{where}: a region needs at least 3 points")
+        y = _text(where, "y", d["y"])
+        raw = d["points"]
+        if not isinstance(raw, list) or not all(isinstance(p, list) and len(p) == 2
+                                                for p in raw):
+            raise BoundaryError(f"{where}: points must be a list of [x, y] pairs")
+        if len(raw) > MAX_POLYGON_POINTS:
+            raise BoundaryError(f"{where}: a region has at most {MAX_POLYGON_POINTS} points, "
+                                f"got {len(raw)}")
+        points = tuple((_finite(where, f"points[{j}][0]", p[0]),
+                        _finite(where, f"points[{j}][1]", p[1])) for j, p in enumerate(raw))
+        if len(set(points)) < 3:
+            raise BoundaryError(f"{where}: a region needs at least 3 distinct points")
     else:
         if "limit" not in d:
             raise BoundaryError(f"{where}: a '{kind}' boundary needs 'limit'")
-        limit = float(d["limit"])
-    return Boundary(metric=str(d["metric"]), level=d["level"], x=str(d["x"]), kind=kind,
-                    source=Source(**{k: str(v) for k, v in src.items()}), y=d.get("y"),
-                    points=points, limit=limit, applies_to=str(d.get("applies_to", "")))
+        if "points" in d or "y" in d:
+            raise BoundaryError(f"{where}: a '{kind}' boundary has a limit, not 'y' or "
+                                f"'points'")
+        limit = _finite(where, "limit", d["limit"])
+    applies_to = d.get("applies_to", "")
+    if not isinstance(applies_to, str) or not applies_to.isprintable():
+        raise BoundaryError(f"{where}: applies_to must be a string")
+    return Boundary(metric=metric, level=level, x=x, kind=kind, source=source, y=y,
+                    points=points, limit=limit, applies_to=applies_to)
 
 
 def load_boundaries(path: str | Path | None = None) -> Boundaries:
@@ -157,19 +202,22 @@ def load_boundaries(path: str | Path | None = None) -> Boundaries:
         text = resources.files("heli_fmu").joinpath("data/ads33e_boundaries.toml").read_text()
         name = "heli_fmu/data/ads33e_boundaries.toml"
     else:
-        text = Path(path).read_text()
+        # read as helicopter files and sweep specs are: a regular file, 1 MiB, UTF-8
+        text = read_text_file(path, "boundary file", BoundaryError)
         name = str(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise BoundaryError(f"{name}: {exc}") from None
+    from ..sweep.spec import parse_toml
+    data = parse_toml(text, name, BoundaryError)
     unknown = set(data) - {"schema", "boundary"}
     if unknown:
-        raise BoundaryError(f"{name}: unknown key(s) {', '.join(sorted(unknown))}; valid "
+        raise BoundaryError(f"{name}: unknown key(s) {_names(unknown)}; valid "
                             "keys are schema, boundary")
-    if data.get("schema") != 1:
+    schema = data.get("schema")
+    if isinstance(schema, bool) or schema != 1:
         raise BoundaryError(f"{name}: schema must be 1")
-    return Boundaries([_parse(i, d) for i, d in enumerate(data.get("boundary", []))], name)
+    entries = data.get("boundary", [])
+    if not isinstance(entries, list):
+        raise BoundaryError(f"{name}: boundary must be an array of tables [[boundary]]")
+    return Boundaries([_parse(i, d) for i, d in enumerate(entries)], name)
 
 
 def assess(metric: str, values: dict, boundaries: Boundaries) -> Assessment:

@@ -48,7 +48,8 @@ import numpy as np
 
 from .. import conventions as C
 from ..conventions import KNOT
-from ..config import PARAMETER_INFO, ConfigError, Helicopter, load_helicopter
+from ..config import (PARAMETER_INFO, SHIPPED, ConfigError, Helicopter, helicopter_names,
+                      load_helicopter, read_text_file)
 from ..trim import FlightCondition
 
 FOOT = 0.3048                     # m
@@ -133,9 +134,19 @@ def _flatten(table: dict, prefix: str = "") -> dict[str, Any]:
 
 
 def _number(key: str, v) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise SpecError(f"{key}: expected a finite number, got {v!r}")
+    try:
+        ok = not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+    except OverflowError:         # an integer beyond the float range (1 and 400 zeros)
+        ok = False
+    if not ok:
+        raise SpecError(f"{key}: expected a finite number, got {_shown(v)}")
     return float(v)
+
+
+def _shown(v) -> str:
+    """A value for a message: at most 60 characters of its repr."""
+    text = repr(v) if not isinstance(v, int) or v.bit_length() < 200 else "a huge integer"
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _axis_values(key: str, raw) -> tuple[float, ...]:
@@ -149,13 +160,18 @@ def _axis_values(key: str, raw) -> tuple[float, ...]:
         a, b = _number(f"{key}.start", raw["start"]), _number(f"{key}.stop", raw["stop"])
         if "num" in raw:
             n = raw["num"]
-            if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-                raise SpecError(f"{key}.num: expected a whole number >= 1, got {n!r}")
+            if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_POINTS:
+                raise SpecError(f"{key}.num: expected a whole number from 1 to {MAX_POINTS}, "
+                                f"got {_shown(n)}")
             values = np.linspace(a, b, n)
         else:
             h = _number(f"{key}.step", raw["step"])
-            if h <= 0 or (b - a) / h > MAX_POINTS:
+            if h <= 0:
                 raise SpecError(f"{key}.step: expected a positive step, got {h!r}")
+            count = (b - a) / h + 1
+            if not count <= MAX_POINTS:            # also inf: a step below the float range
+                raise SpecError(f"{key}.step: {h!r} from {a!r} to {b!r} is {count:.3g} "
+                                f"points, more than the limit of {MAX_POINTS}")
             values = a + h * np.arange(int(math.floor((b - a) / h + 1e-9)) + 1)
         values = [float(x) for x in values]
     elif isinstance(raw, list):
@@ -182,22 +198,39 @@ def _bool(key: str, v) -> bool:
 
 
 def _load_toml(path: str | Path) -> tuple[dict, str]:
+    """The spec's table and text; read as helicopter files are (config.read_text_file:
+    a regular file of at most 1 MiB, UTF-8)."""
+    text = read_text_file(path, "spec", SpecError)
+    return parse_toml(text, path, SpecError), text
+
+
+def parse_toml(text: str, source, error: type = SpecError) -> dict:
+    """tomllib.loads with its errors (and a nesting too deep for it) as ``error``."""
     try:
-        text = Path(path).read_text()
-    except OSError as exc:
-        raise SpecError(f"cannot read spec {path}: {exc.strerror}") from None
-    try:
-        return tomllib.loads(text), text
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"{path}: not valid TOML: {exc}") from None
+        raise error(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise error(f"{source}: not valid TOML: arrays or tables nested too deeply") \
+            from None
+    except ValueError as exc:     # an integer of more than 4300 digits (int's own limit)
+        raise error(f"{source}: not valid TOML: {' '.join(str(exc).split()[:8])}") from None
 
 
 def _helicopter(raw, base_dir: Path) -> tuple[str, Helicopter]:
-    if not isinstance(raw, str) or not raw:
-        raise SpecError(f"helicopter: expected \"paper\" or a file name, got {raw!r}")
-    if raw == "paper":
-        return raw, load_helicopter()
+    names = ", ".join(helicopter_names())
+    if not isinstance(raw, str) or not raw or "\0" in raw:
+        raise SpecError(f"helicopter: expected a shipped helicopter ({names}) or a file "
+                        f"name, got {_shown(raw)}")
+    if raw in SHIPPED:
+        try:
+            return raw, load_helicopter(raw)
+        except ConfigError as exc:
+            raise SpecError(f"helicopter: {exc}") from None
     path = Path(raw) if Path(raw).is_absolute() else base_dir / raw
+    if not path.exists():
+        raise SpecError(f"helicopter: {raw!r:.80} is not a shipped helicopter ({names}) and "
+                        f"there is no file {str(path)!r:.200}")
     try:
         return raw, load_helicopter(path)
     except ConfigError as exc:
@@ -402,8 +435,28 @@ def _step_response(raw) -> dict:
         raise SpecError(f"{where}time: expected 0 <= time < duration")
     if not 0 < s["output_interval"] <= s["duration"]:
         raise SpecError(f"{where}output_interval: expected 0 < interval <= duration")
+    _run_size(where + "output_interval", s["duration"], s["output_interval"])
     _azimuth_step(s["azimuth_step_deg"], where)
     return s
+
+
+def _run_size(key: str, duration: float, interval: float) -> None:
+    """simulate.check_run_size (the row limit of simulate and fmu-run) for one run."""
+    from ..simulate import check_run_size
+    try:
+        check_run_size(duration, interval, key.rsplit(".", 1)[-1])
+    except ValueError as exc:
+        raise SpecError(f"{key}: {exc}") from None
+
+
+def _store_rows(key: str, points: int, rows: int, what: str) -> None:
+    """The rows of the time series of a whole sweep (points x rows per point), against
+    the same limit as one run's (simulate.MAX_OUTPUT_ROWS): they are held in memory."""
+    from ..simulate import MAX_OUTPUT_ROWS
+    if points * rows > MAX_OUTPUT_ROWS:
+        raise SpecError(f"{key}: {points} {what} x {rows} rows is {points * rows:.3g} rows, "
+                        f"more than the limit of {MAX_OUTPUT_ROWS} rows: give fewer points, "
+                        f"a shorter duration or a longer interval")
 
 
 def _azimuth_step(value, where: str = "") -> float:
@@ -440,13 +493,19 @@ def load_spec(path: str | Path) -> SweepSpec:
     spec.power = _bool("compute.power", comp.get("power", True))
     spec.eigenvalues = _bool("compute.eigenvalues", comp.get("eigenvalues", False))
     ps = _number("compute.perturbation_scale", comp.get("perturbation_scale", 0.1))
-    if ps <= 0:
-        raise SpecError(f"compute.perturbation_scale: expected > 0, got {ps!r}")
+    from ..linearize import check_perturbation_scale
+    try:
+        check_perturbation_scale(ps)
+    except ValueError as exc:
+        raise SpecError(f"compute.perturbation_scale: {exc}") from None
     spec.perturbation_scale = ps
     if "step_response" in comp:
         spec.step_response = _step_response(comp["step_response"])
+        _store_rows("compute.step_response.duration", spec.size,
+                    len(step_times(spec.step_response)), "points")
     if not spec.trim:
         raise SpecError("compute.trim: every output starts from the trim; it must be true")
+    _check_each_value(spec)
     spec.resolve_all()
     return spec
 
@@ -462,10 +521,17 @@ def _common(data: dict, base_dir: Path, text: str) -> SweepSpec:
     axes = _flatten(raw_axes)
     _check_axis_names(axes)
     values = {k: _axis_values(f"axes.{k}", v) for k, v in axes.items()}
-    for k in values:       # each value alone first: the error names its axis
-        for v in values[k]:
-            _resolve([k], [v], heli)
+    size = len(inflows) * math.prod(len(v) for v in values.values())
+    if size > MAX_POINTS:
+        raise SpecError(f"axes: {size:.3g} points is more than the limit of {MAX_POINTS}")
     return SweepSpec(name, heli, inflows, values, text=text)
+
+
+def _check_each_value(spec: SweepSpec) -> None:
+    """Each axis value alone (before the combinations): the error names its axis."""
+    for k, values in spec.axes.items():
+        for v in values:
+            _resolve([k], [v], spec.helicopter)
 
 
 # ------------------------------------------------------------ FMU sweeps
@@ -581,17 +647,26 @@ def load_fmu_spec(path: str | Path) -> FMUSpec:
                                                     "inflows", "axes", "text")})
     n = data.get("samples", 1)
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_POINTS:
-        raise SpecError(f"samples: expected a whole number >= 1, got {n!r}")
+        raise SpecError(f"samples: expected a whole number from 1 to {MAX_POINTS}, "
+                        f"got {_shown(n)}")
     seed = data.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise SpecError(f"seed: expected a whole number >= 0, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 64:
+        raise SpecError(f"seed: expected a whole number from 0 to 2**64 - 1, got "
+                        f"{_shown(seed)}")
     spec.samples, spec.seed = n, seed
+    if spec.size > MAX_POINTS:
+        raise SpecError(f"samples: {spec.size} runs is more than {MAX_POINTS}")
     spec.duration = _number("duration", data.get("duration", 2.0))
     spec.comm_step = _number("comm_step", data.get("comm_step", 0.01))
     if not 0 < spec.duration <= 3600:
         raise SpecError(f"duration: expected 0 < duration <= 3600 s, got {spec.duration!r}")
-    if not 0 < spec.comm_step <= spec.duration:
+    if not I.MIN_COMMUNICATION_STEP <= spec.comm_step <= I.MAX_COMMUNICATION_STEP:
+        raise SpecError(f"comm_step: expected {I.MIN_COMMUNICATION_STEP:g} to "
+                        f"{I.MAX_COMMUNICATION_STEP:g} s, got {spec.comm_step!r}")
+    if not spec.comm_step <= spec.duration:
         raise SpecError(f"comm_step: expected 0 < comm_step <= duration, got {spec.comm_step!r}")
+    _run_size("comm_step", spec.duration, spec.comm_step)
+    _store_rows("duration", spec.size, int(round(spec.duration / spec.comm_step)) + 1, "runs")
     spec.azimuth_step_deg = _number("azimuth_step_deg", data.get("azimuth_step_deg", 0.5))
     _azimuth_step(spec.azimuth_step_deg)
     spec.integrator = data.get("integrator", "rk4")
@@ -606,6 +681,8 @@ def load_fmu_spec(path: str | Path) -> FMUSpec:
             raise SpecError(f"outputs[{i}]: {o!r} is not an FMU output; valid: "
                             f"{', '.join(I.OUTPUTS)}")
     spec.outputs = tuple(outputs)
+    if not isinstance(data.get("parameters", {}), dict):
+        raise SpecError("parameters: expected a table")
     params = _flatten(data.get("parameters", {}))
     _check_axis_names(params, "parameters.")
     both = set(params) & set(spec.axes)
@@ -614,13 +691,12 @@ def load_fmu_spec(path: str | Path) -> FMUSpec:
     _check_axis_names({**spec.axes, **params}, "parameters.")
     spec.parameters = {k: _distribution(f"parameters.{k}", v) for k, v in params.items()}
     spec.steps = _fmu_steps(data.get("inputs", {}))
+    _check_each_value(spec)
     _draw(spec)
     spec.resolve_all()
     for k in range(spec.samples):            # the drawn set, alone (its errors name it)
         values = [float(spec.draws[p][k]) for p in spec.parameters]
         _resolve(list(spec.parameters), values, spec.helicopter, where="parameters.")
-    if spec.size > MAX_POINTS:
-        raise SpecError(f"samples: {spec.size} runs is more than {MAX_POINTS}")
     spec.points()                            # every run, with the axes
     return spec
 
