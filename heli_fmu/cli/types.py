@@ -95,10 +95,18 @@ def whole_number(text: str) -> int:
 
 
 def scheduler_address(text: str) -> str:
-    """A dask scheduler address (tcp://HOST:PORT)."""
-    if "://" not in text:
-        raise argparse.ArgumentTypeError(f"expected an address like tcp://HOST:PORT, "
-                                         f"got {text}")
+    """A dask scheduler address: tcp://HOST:PORT, PORT 1 to 65535 (a host name, an IPv4
+    address or an IPv6 one in brackets)."""
+    bad = argparse.ArgumentTypeError(f"expected an address like tcp://HOST:PORT (PORT 1 to "
+                                     f"65535), got {text!r:.100}")
+    scheme, sep, rest = text.partition("://")
+    if not sep or scheme != "tcp":
+        raise bad
+    host, sep, port = rest.rpartition(":")
+    if not sep or not host or not port.isascii() or not port.isdigit() \
+            or not 1 <= int(port) <= 65535 or not host.isprintable() or " " in host \
+            or "/" in host:
+        raise bad
     return text
 
 

@@ -30,10 +30,16 @@ from pathlib import Path
 import numpy as np
 
 from .spec import FMUSpec, SweepSpec
-from .store import Store
+from .store import OutputLock, Store
 from .variables import ERROR, OK, STATUS
 
 IN_FLIGHT_PER_THREAD = 2
+#: --scheduler: seconds to connect, and for the scheduler's first message (its handshake)
+SCHEDULER_TIMEOUT = 30.0
+#: the largest first message a dask scheduler sends (its handshake is about 200 bytes)
+MAX_HANDSHAKE_BYTES = 1 << 20
+#: local worker processes per core, at most (each is a Python process of about 150 MB)
+MAX_WORKERS_PER_CORE = 4
 #: how many pending points the driver looks through for one that has a finished neighbour
 SCAN = 64
 HOST = "127.0.0.1"
@@ -55,13 +61,76 @@ class SweepReport:
         return self.computed / self.wall_s if self.wall_s > 0 else float("nan")
 
 
+def max_workers() -> int:
+    """The most local worker processes ``--workers`` may ask for on this machine."""
+    return MAX_WORKERS_PER_CORE * (os.cpu_count() or 1)
+
+
+def check_scheduler(address: str, timeout: float | None = None) -> None:
+    """ConnectionError (one line) unless something at ``address`` (tcp://HOST:PORT)
+    answers as a dask scheduler does on a new connection: within ``timeout`` s it sends
+    its handshake, an 8-byte length and then that many bytes. A port that accepts and
+    never answers, or a server speaking another protocol (an HTTP reply read as a length
+    of exabytes), is refused here, before dask connects."""
+    import socket
+    import struct
+    timeout = SCHEDULER_TIMEOUT if timeout is None else timeout
+    host, port = address.split("://", 1)[1].rsplit(":", 1)
+    host = host.strip("[]")
+    where = f"--scheduler {address}"
+    deadline = time.monotonic() + timeout
+
+    def recv_exactly(sock, n: int) -> bytes:
+        buf = b""
+        while len(buf) < n:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError
+            sock.settimeout(left)
+            chunk = sock.recv(min(n - len(buf), 1 << 16))
+            if not chunk:
+                raise ConnectionError(f"{where}: the connection was closed before a dask "
+                                      f"scheduler's handshake arrived: not a dask scheduler")
+            buf += chunk
+        return buf
+
+    try:
+        sock = socket.create_connection((host, int(port)), timeout=timeout)
+    except OSError as exc:
+        raise ConnectionError(f"{where}: cannot connect: {exc.strerror or exc}") from None
+    try:
+        (n,) = struct.unpack("Q", recv_exactly(sock, 8))   # as distributed.comm.tcp
+        if not 0 < n <= MAX_HANDSHAKE_BYTES:
+            raise ConnectionError(f"{where}: the reply is not a dask scheduler's handshake "
+                                  f"(its first 8 bytes give a length of {n}): not a dask "
+                                  f"scheduler")
+        recv_exactly(sock, n)
+    except TimeoutError:
+        raise ConnectionError(f"{where}: no dask scheduler's handshake within {timeout:g} s "
+                              f"(the port accepts but does not answer): not a dask "
+                              f"scheduler") from None
+    except OSError as exc:
+        if isinstance(exc, ConnectionError) and str(exc).startswith(where):
+            raise
+        raise ConnectionError(f"{where}: {exc.strerror or exc}") from None
+    finally:
+        sock.close()
+
+
 @contextlib.contextmanager
 def client_for(workers: int | None = None, scheduler: str | None = None):
-    """A dask Client: to the scheduler at ``scheduler``, else to a new LocalCluster of
-    ``workers`` processes (default: one per core) on 127.0.0.1."""
+    """A dask Client: to the scheduler at ``scheduler`` (checked first with
+    ``check_scheduler``), else to a new LocalCluster of ``workers`` processes (default:
+    one per core) on 127.0.0.1."""
     from distributed import Client, LocalCluster
     if scheduler:
-        with Client(scheduler, timeout="30s") as client:
+        check_scheduler(scheduler)
+        try:
+            client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT:g}s")
+        except Exception as exc:  # noqa: BLE001 - dask raises several types
+            raise ConnectionError(f"--scheduler {scheduler}: cannot connect: "
+                                  f"{' '.join(str(exc).split())[:300]}") from None
+        with client:
             yield client
         return
     n = workers or os.cpu_count() or 1
@@ -157,8 +226,14 @@ def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
         fmu: str | Path | None = None, log=None, plots: bool = True) -> SweepReport:
     """Run (or resume) a sweep into ``output``; returns counts and timings (``wall_s``:
     from the first submission to the last point recorded)."""
-    from .plots import write_plots
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    with OutputLock(output):          # one sweep at a time writes the folder
+        return _run(spec, output, workers=workers, scheduler=scheduler, quiet=quiet,
+                    client=client, fmu=fmu, log=log, plots=plots)
+
+
+def _run(spec, output, *, workers, scheduler, quiet, client, fmu, log, plots) -> SweepReport:
+    from .plots import write_plots
     store = Store(output, spec).open()
     try:
         todo = store.missing()
