@@ -30,7 +30,11 @@ MAX_POLYGON_POINTS = 1000
 
 class BoundaryError(ConfigError):
     """A boundary file is malformed; the message names the boundary and the key (bad
-    input: ``heli-fmu`` exits with status 2, as for a helicopter file)."""
+    input: ``heli-fmu`` exits with status 2, as for a helicopter file); one line."""
+
+    def __init__(self, message: str):
+        from ..sweep.spec import one_line
+        super().__init__(one_line(message))
 
 
 def _finite(where: str, key: str, v) -> float:

@@ -60,7 +60,16 @@ MAX_POINTS = 1_000_000
 
 
 class SpecError(ConfigError):
-    """A sweep specification is malformed; the message names the key."""
+    """A sweep specification is malformed; the message names the key. It is one line:
+    a character that is not printable (a newline in a quoted TOML key) is escaped."""
+
+    def __init__(self, message: str):
+        super().__init__(one_line(message))
+
+
+def one_line(message: str) -> str:
+    """``message`` with every non-printable character escaped as Python writes it."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
 
 
 @dataclass(frozen=True)
