@@ -221,7 +221,10 @@ def load_boundaries(path: str | Path | None = None) -> Boundaries:
     entries = data.get("boundary", [])
     if not isinstance(entries, list):
         raise BoundaryError(f"{name}: boundary must be an array of tables [[boundary]]")
-    return Boundaries([_parse(i, d) for i, d in enumerate(entries)], name)
+    try:
+        return Boundaries([_parse(i, d) for i, d in enumerate(entries)], name)
+    except BoundaryError as exc:
+        raise BoundaryError(f"{name}: {exc}") from None
 
 
 def assess(metric: str, values: dict, boundaries: Boundaries) -> Assessment:

@@ -532,7 +532,7 @@ def _common(data: dict, base_dir: Path, text: str) -> SweepSpec:
     values = {k: _axis_values(f"axes.{k}", v) for k, v in axes.items()}
     size = len(inflows) * math.prod(len(v) for v in values.values())
     if size > MAX_POINTS:
-        raise SpecError(f"axes: {size:.3g} points is more than the limit of {MAX_POINTS}")
+        raise SpecError(f"axes: {size} points is more than the limit of {MAX_POINTS}")
     return SweepSpec(name, heli, inflows, values, text=text)
 
 
