@@ -288,7 +288,10 @@ def load(kind: str, path: Path) -> None:
 
 def run(seed: int, cases: int) -> dict:
     from heli_fmu.config import ConfigError
-    import heli_fmu.hq.boundaries, heli_fmu.sweep.spec, heli_fmu.sweep.variables  # noqa: E401,F401 - imported before the time bounds start
+    # imported before the time bounds start (a slow first import is not a hang)
+    import heli_fmu.hq.boundaries  # noqa: F401
+    import heli_fmu.sweep.spec  # noqa: F401
+    import heli_fmu.sweep.variables  # noqa: F401
     rng = random.Random(seed)
     sources = [("sweep", s) for s in SPECS] + [("fmu-sweep", s) for s in FMU_SPECS] \
         + [("boundaries", b) for b in BOUNDARIES]

@@ -418,18 +418,30 @@ def test_hq_fmu_on_something_else_before_the_trim(kind, needle, tmp_path, capsys
 # --- 17. values out of range, with the real bound ----------------------------------------------
 
 @pytest.mark.parametrize("command,body,needle", [
-    ("sweep", SMALL + "[compute]\nperturbation_scale = 1e-300\n",
-     "compute.perturbation_scale: perturbation scale must be between"),
-    ("sweep", SMALL + "[compute]\nperturbation_scale = 1e300\n",
-     "compute.perturbation_scale: perturbation scale must be between"),
-    ("sweep", 'inflow = "drees"\n[axes]\nmu = { start = 0, stop = 0.3, step = 1e-9 }\n',
-     "axes.mu.step: 1e-09 from 0.0 to 0.3 is 3e+08 points, more than the limit of 1000000"),
-    ("sweep", 'inflow = "drees"\n[axes]\nmu = { start = 0, stop = 0.3, step = 0 }\n',
-     "axes.mu.step: expected a positive step, got 0.0"),
-    ("fmu-sweep", FMU_SPEC.replace("samples = 2", "samples = 10000000"),
-     "samples: expected a whole number from 1 to 1000000, got 10000000"),
-    ("fmu-sweep", FMU_SPEC.replace("comm_step = 0.01", "comm_step = 1e-7"),
-     "comm_step: expected 1e-06 to 10 s, got 1e-07"),
+    pytest.param(
+        "sweep", SMALL + "[compute]\nperturbation_scale = 1e-300\n",
+        "compute.perturbation_scale: perturbation scale must be between",
+        id='perturbation_scale-tiny'),
+    pytest.param(
+        "sweep", SMALL + "[compute]\nperturbation_scale = 1e300\n",
+        "compute.perturbation_scale: perturbation scale must be between",
+        id='perturbation_scale-huge'),
+    pytest.param(
+        "sweep", 'inflow = "drees"\n[axes]\nmu = { start = 0, stop = 0.3, step = 1e-9 }\n',
+        "axes.mu.step: 1e-09 from 0.0 to 0.3 is 3e+08 points, more than the limit of 1000000",
+        id='mu.step-tiny'),
+    pytest.param(
+        "sweep", 'inflow = "drees"\n[axes]\nmu = { start = 0, stop = 0.3, step = 0 }\n',
+        "axes.mu.step: expected a positive step, got 0.0",
+        id='mu.step-zero'),
+    pytest.param(
+        "fmu-sweep", FMU_SPEC.replace("samples = 2", "samples = 10000000"),
+        "samples: expected a whole number from 1 to 1000000, got 10000000",
+        id='samples'),
+    pytest.param(
+        "fmu-sweep", FMU_SPEC.replace("comm_step = 0.01", "comm_step = 1e-7"),
+        "comm_step: expected 1e-06 to 10 s, got 1e-07",
+        id='comm_step'),
 ])
 def test_out_of_range_spec_values_say_the_bound(command, body, needle, spec_file, tmp_path,
                                                 capsys):
