@@ -23,7 +23,8 @@ PACKAGE_EXTRA = {
 EXTRAS = {
     "fmu": "build and run the FMUs (pythonfmu, fmpy)",
     "cosim": "SSP systems in libcosim (libcosimpy)",
-    "sweep": "sweeps on dask with a zarr store (dask, distributed, bokeh, xarray, zarr, tqdm)",
+    "sweep": "sweeps on dask with a zarr store and their plots (dask, distributed, bokeh, "
+             "xarray, zarr, tqdm; matplotlib)",
     "hq": "handling qualities (python-control)",
     "plots": "figures (matplotlib)",
     "parquet": "Parquet result files and the fast CSV formatter (pyarrow)",

@@ -456,14 +456,27 @@ def load_helicopter(name_or_path: str | Path | None = None) -> Helicopter:
             raise ConfigError(f"unknown helicopter {name_or_path!r}: give a file or one of "
                               f"{', '.join(helicopter_names())}")
         text, source = _read_text(path), str(path)
+    return helicopter_from_dict(parse_toml(text, source), source)
+
+
+def parse_toml(text: str, source, error: type = ConfigError) -> dict:
+    """tomllib.loads of a user's file (helicopter file, sweep spec, boundary file) with
+    its errors as one line of ``error``: bad TOML, nesting too deep for the parser, an
+    integer of more than 4300 digits (int's own limit)."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+        raise error(one_line(f"{source}: not valid TOML: {exc}")) from None
     except RecursionError:
-        raise ConfigError(f"{source}: cannot be read: arrays or tables nested too "
-                          f"deeply") from None
-    return helicopter_from_dict(data, source)
+        raise error(f"{source}: not valid TOML: arrays or tables nested too deeply") \
+            from None
+    except ValueError as exc:
+        raise error(f"{source}: not valid TOML: {' '.join(str(exc).split()[:8])}") from None
+
+
+def one_line(message: str) -> str:
+    """``message`` with every non-printable character escaped as Python writes it."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
 
 
 def _read_text(path: Path) -> str:

@@ -33,7 +33,7 @@ class BoundaryError(ConfigError):
     input: ``heli-fmu`` exits with status 2, as for a helicopter file); one line."""
 
     def __init__(self, message: str):
-        from ..sweep.spec import one_line
+        from ..data.config import one_line
         super().__init__(one_line(message))
 
 
@@ -209,7 +209,7 @@ def load_boundaries(path: str | Path | None = None) -> Boundaries:
         # read as helicopter files and sweep specs are: a regular file, 1 MiB, UTF-8
         text = read_text_file(path, "boundary file", BoundaryError)
         name = str(path)
-    from ..sweep.spec import parse_toml
+    from ..data.config import parse_toml
     data = parse_toml(text, name, BoundaryError)
     unknown = set(data) - {"schema", "boundary"}
     if unknown:

@@ -221,12 +221,23 @@ def _progress(total: int, quiet: bool, initial: int = 0):
                 dynamic_ncols=True, smoothing=0.1, mininterval=0.2)
 
 
+def require_packages(plots: bool = True, fmu: bool = False) -> None:
+    """MissingExtra (one line naming the extra) unless the packages a sweep runs on are
+    installed: dask's scheduler, the store, the progress bar; matplotlib for the plots,
+    fmpy for an FMU sweep."""
+    from ..extras import require
+    for module in ("dask", "distributed", "xarray", "zarr", "tqdm",
+                   *(("matplotlib",) if plots else ()), *(("fmpy",) if fmu else ())):
+        require(module, "a sweep")
+
+
 def run(spec: SweepSpec, output: str | Path, *, workers: int | None = None,
         scheduler: str | None = None, quiet: bool = False, client=None,
         fmu: str | Path | None = None, log=None, plots: bool = True) -> SweepReport:
     """Run (or resume) a sweep into ``output``; returns counts and timings (``wall_s``:
     from the first submission to the last point recorded)."""
     log = log or (lambda msg: print(msg, file=sys.stderr, flush=True))
+    require_packages(plots, fmu is not None)     # a missing extra: before the folder exists
     with OutputLock(output):          # one sweep at a time writes the folder
         return _run(spec, output, workers=workers, scheduler=scheduler, quiet=quiet,
                     client=client, fmu=fmu, log=log, plots=plots)

@@ -50,7 +50,7 @@ from ..physics import conventions as C
 from ..physics.conventions import KNOT
 from ..physics.inflow.registry import by_name
 from ..data.config import (PARAMETER_INFO, SHIPPED, ConfigError, Helicopter, helicopter_names,
-                      load_helicopter, read_text_file)
+                           load_helicopter, one_line, parse_toml, read_text_file)
 from ..solvers.trim import FlightCondition
 
 FOOT = 0.3048                     # m
@@ -66,11 +66,6 @@ class SpecError(ConfigError):
 
     def __init__(self, message: str):
         super().__init__(one_line(message))
-
-
-def one_line(message: str) -> str:
-    """``message`` with every non-printable character escaped as Python writes it."""
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
 
 
 @dataclass(frozen=True)
@@ -212,19 +207,6 @@ def _load_toml(path: str | Path) -> tuple[dict, str]:
     a regular file of at most 1 MiB, UTF-8)."""
     text = read_text_file(path, "spec", SpecError)
     return parse_toml(text, path, SpecError), text
-
-
-def parse_toml(text: str, source, error: type = SpecError) -> dict:
-    """tomllib.loads with its errors (and a nesting too deep for it) as ``error``."""
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise error(f"{source}: not valid TOML: {exc}") from None
-    except RecursionError:
-        raise error(f"{source}: not valid TOML: arrays or tables nested too deeply") \
-            from None
-    except ValueError as exc:     # an integer of more than 4300 digits (int's own limit)
-        raise error(f"{source}: not valid TOML: {' '.join(str(exc).split()[:8])}") from None
 
 
 def _helicopter(raw, base_dir: Path) -> tuple[str, Helicopter]:

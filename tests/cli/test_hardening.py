@@ -113,8 +113,10 @@ def test_helicopter_file_read_is_capped():
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
 def test_signal_during_csv_write_leaves_nothing(tmp_path, sig):
     out = tmp_path / "run.csv"
+    # long enough (600 s of flight, tens of seconds of compute) that the signal, sent a
+    # second after the temporary file appears, finds the run still writing
     child = subprocess.Popen([sys.executable, "-m", "heli_fmu.cli", "simulate", "--duration",
-                              "60", "--output-interval", "0.01", "--output", str(out)],
+                              "600", "--output-interval", "0.01", "--output", str(out)],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
