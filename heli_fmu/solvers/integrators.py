@@ -31,7 +31,7 @@ MAX_RATE = 50.0         # rad/s, each of p, q, r
 MAX_FLAP = 1.5          # rad, each blade
 MAX_PITCH = 1.5         # rad, Euler pitch (the Euler angles are singular at pi/2)
 
-#: inflow states integrated in the inner loop, by inflow model id (inflow_registry.py)
+#: inflow states integrated in the inner loop, by inflow model id (physics/inflow/registry.py)
 N_INFLOW_STATES = np.array([len(m.state_names) for m in REGISTRY])   # by model id
 
 Scratch = namedtuple("Scratch", ("k1", "k2", "k3", "k4", "xt", "aux1", "aux", "wk"))
