@@ -239,6 +239,13 @@ def enum_value(type_name: str, item: str) -> int:
                      f"{', '.join(ENUM_NAMES[type_name])}")
 
 
+def output_dependencies(name: str) -> tuple[str, ...]:
+    """The inputs an output depends on directly (FMI ModelStructure/Outputs): the controls
+    it is computed from at the instant (physics.outputs.FEEDTHROUGH), none for a state."""
+    from ..physics.outputs import FEEDTHROUGH
+    return FEEDTHROUGH.get(name, ())
+
+
 def inflow_model(value: int):
     """The inflow registry entry of an ``InflowModel`` enumeration value (4 -> dynamic);
     ValueError names the range."""

@@ -85,13 +85,15 @@ def xml_document(root: ET.Element) -> bytes:
 def patch_variables(xml_bytes: bytes, variables, *, default_experiment: dict,
                     enumerations: dict | None = None, initial_unknowns=(I.OUTPUT,),
                     dependencies: str | None = None, keep_starts: bool = False,
-                    guid: str | None = None) -> bytes:
+                    guid: str | None = None, output_dependencies=None) -> bytes:
     """A pythonfmu model description completed from a list of interface.Variable (in
     registration order): unit definitions, the enumeration types (if given: Enumeration
     variables get their declaredType, else they stay Integer), description, unit,
     displayUnit, exact start (with keep_starts, pythonfmu's where the variable has none), min and max of
     every variable, the default experiment and ``<InitialUnknowns>`` (the variables of the
-    given causalities, with that ``dependencies`` attribute, or none: all)."""
+    given causalities, with that ``dependencies`` attribute, or none: all). With
+    ``output_dependencies`` (output name -> the input names it depends on directly) every
+    ``<Outputs>`` entry gets ``dependencies`` and ``dependenciesKind`` ("dependent")."""
     root = ET.fromstring(xml_bytes)
     if guid is not None:
         root.set("guid", guid)
@@ -138,6 +140,13 @@ def patch_variables(xml_bytes: bytes, variables, *, default_experiment: dict,
     ms = root.find("ModelStructure")
     if ms is None:
         ms = ET.SubElement(root, "ModelStructure")
+    if output_dependencies is not None:
+        index = {v.name: i for i, v in enumerate(variables, start=1)}
+        for unknown in ms.find("Outputs").findall("Unknown"):
+            inputs = output_dependencies(variables[int(unknown.get("index")) - 1].name)
+            unknown.set("dependencies", " ".join(str(index[n]) for n in inputs))
+            if inputs:
+                unknown.set("dependenciesKind", " ".join("dependent" for _ in inputs))
     old = ms.find("InitialUnknowns")
     if old is not None:
         ms.remove(old)
@@ -158,14 +167,16 @@ def patch_model_description(xml_bytes: bytes, osp: bool = False,
         if name in I.BY_NAME and int(sv.get("valueReference")) != I.value_reference(name):
             raise ValueError(f"{name}: value reference {sv.get('valueReference')} is not "
                              f"the interface's {I.value_reference(name)}")
-    # no dependencies attribute: each depends on all inputs and parameters (true here:
-    # the trim depends on every parameter, C_T and the inflow on the inputs)
+    # Outputs: the states depend on no input directly, the feedthrough outputs on the four
+    # controls (interface.output_dependencies); InitialUnknowns: no dependencies
+    # attribute, each depends on all inputs and parameters (true here: the trim depends
+    # on every parameter, C_T and the inflow on the inputs)
     return patch_variables(
         xml_bytes, I.VARIABLES, guid=guid,
         default_experiment={"startTime": 0.0, "stopTime": I.DEFAULT_STOP_TIME,
                             "stepSize": I.DEFAULT_STEP_SIZE},
         enumerations=None if osp else I.ENUMERATIONS,
-        initial_unknowns=(I.OUTPUT, I.CALCULATED))
+        initial_unknowns=(I.OUTPUT, I.CALCULATED), output_dependencies=I.output_dependencies)
 
 
 def postprocess_fmu(src: str | os.PathLike, dest: str | os.PathLike | None = None,

@@ -20,6 +20,15 @@ O_CT = C.OUTPUT_NAMES.index("C_T")
 O_POWER = np.array([C.OUTPUT_NAMES.index(n) for n in C.POWER_NAMES])
 A_POWER = np.array([C.AUX_NAMES.index(n) for n in C.POWER_NAMES])
 N_OUTPUTS = len(C.OUTPUT_NAMES)
+#: the outputs outputs_from reads from aux (the derivative evaluation at the current
+#: controls) and the controls each follows at once: the main rotor's inflow in use (with
+#: updated Drees; with states of its own it is a state), C_T and power follow its three
+#: controls, the tail rotor's power its pitch, the total all four; every other output is a
+#: state and depends on the controls only through the integration
+_MAIN_ROTOR = C.CONTROLS[:3]
+FEEDTHROUGH = {"lambda_0": _MAIN_ROTOR, "lambda_1c": _MAIN_ROTOR, "lambda_1s": _MAIN_ROTOR,
+               "C_T": _MAIN_ROTOR, "P_mr": _MAIN_ROTOR, "P_tr": ("theta_tr",),
+               "P_total": C.CONTROLS}
 
 
 @njit
