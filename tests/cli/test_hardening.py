@@ -13,12 +13,12 @@ import subprocess
 import sys
 import threading
 import time
-import zipfile
 from pathlib import Path
 
 import pytest
 
 from cli_helpers import SHORT, one_line, run_cli
+from tests.fakes import other_fmu, zip_of
 from heli_fmu.cli import build_parser
 
 REPO = Path(__file__).resolve().parents[2]
@@ -151,25 +151,6 @@ def test_linearize_huge_perturbation_is_refused(capsys):
     assert code == 2 and "--perturbation-scale" in one_line(err)
 
 
-def _zip(path: Path, members: dict) -> Path:
-    with zipfile.ZipFile(path, "w") as z:
-        for name, data in members.items():
-            z.writestr(name, data)
-    return path
-
-
-OTHER_MD = """<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Other" guid="{0a0a0a0a-0000-0000-0000-000000000000}">
-  <CoSimulation modelIdentifier="Other"/>
-  <ModelVariables>
-    <ScalarVariable name="x" valueReference="0" causality="output" variability="continuous"
-                    initial="exact"><Real start="0"/></ScalarVariable>
-  </ModelVariables>
-  <ModelStructure><Outputs><Unknown index="1"/></Outputs></ModelStructure>
-</fmiModelDescription>
-"""
-
-
 @pytest.mark.parametrize("kind,needle", [
     ("text", "not a zip file"),
     ("zip", "no modelDescription.xml"),
@@ -180,9 +161,9 @@ def test_fmu_run_on_something_else(capsys, tmp_path, kind, needle):
     if kind == "text":
         fmu.write_text("not an FMU\n")
     elif kind == "zip":
-        _zip(fmu, {"readme.txt": "hello"})
+        zip_of(fmu, {"readme.txt": "hello"})
     else:
-        _zip(fmu, {"modelDescription.xml": OTHER_MD})
+        other_fmu(fmu)
     code, _, err = run_cli(capsys, "fmu-run", fmu, "--output", tmp_path / "o.csv")
     assert code == 2
     assert needle in one_line(err)

@@ -18,13 +18,13 @@ import sys
 import threading
 import time
 import warnings
-import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from heli_fmu.cli import main
+from tests.fakes import other_fmu
 from heli_fmu.sweep import engine
 from heli_fmu.sweep.spec import load_spec
 from heli_fmu.sweep.store import (LOCK_NAME, OutputLock, Store, StoreError, open_results)
@@ -371,25 +371,10 @@ def test_huge_numbers_and_deep_nesting_in_a_spec(body, needle, spec_file, tmp_pa
 
 # --- 11. files that are not the Helicopter FMU ---------------------------------------------
 
-OTHER_MD = """<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ControlInputs" guid="{0a0a0a0a-0000-0000-0000-000000000000}">
-  <CoSimulation modelIdentifier="ControlInputs"/>
-  <ModelVariables>
-    <ScalarVariable name="theta_0" valueReference="0" causality="output" variability="continuous"
-                    initial="exact"><Real start="0"/></ScalarVariable>
-  </ModelVariables>
-  <ModelStructure><Outputs><Unknown index="1"/></Outputs></ModelStructure>
-</fmiModelDescription>
-"""
-
-
 def _not_helicopter(tmp_path, kind: str) -> Path:
     if kind == "text":
         return Path("/etc/passwd")
-    p = tmp_path / "ControlInputs.fmu"
-    with zipfile.ZipFile(p, "w") as z:
-        z.writestr("modelDescription.xml", OTHER_MD)
-    return p
+    return other_fmu(tmp_path / "ControlInputs.fmu")
 
 
 @pytest.mark.parametrize("kind,needle", [("text", "is not an FMU (not a zip file)"),
