@@ -34,11 +34,6 @@ class FMUCallError(RuntimeError):
         super().__init__(f"{call} returned {label}" + (f": {reason}" if reason else ""))
         self.call, self.status, self.reason = call, status, reason
 
-    @property
-    def fatal(self) -> bool:
-        """After fmi2Fatal (or a failed instantiate) only freeing is allowed."""
-        return self.status is None or self.status >= 4
-
 
 def last_reason(log) -> str | None:
     """The last error-like log message, on one line."""
@@ -115,9 +110,6 @@ class FMUHost:
             if exc.status >= 4:
                 self.state = "fatal"
             raise FMUCallError(name, exc.status, last_reason(self.log)) from None
-
-    def reason(self) -> str | None:
-        return last_reason(self.log)
 
     # --- values by name -------------------------------------------------------------
     def set(self, values: dict) -> None:

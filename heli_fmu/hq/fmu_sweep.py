@@ -57,7 +57,6 @@ class FMUSimulator:
             raise FileNotFoundError(f"FMU not found: {path}")
         self.host = FMUHost(path, instance_name="hq_sweep")
         self.h = model.simulator(op, azimuth_step_deg, integrator).h
-        self.time = 0.0
         self._out_vrs = [self.host.vr[n] for n in C.OUTPUT_NAMES]
         self._in_vrs = [self.host.vr[n] for n in C.CONTROLS]
         try:
@@ -87,12 +86,12 @@ class FMUSimulator:
 
     def advance(self, dt: float) -> None:
         from ..fmu.host import FMUCallError
+        t = self.host.time
         try:
-            self.host.step(self.time, dt)
+            self.host.step(t, dt)
         except FMUCallError as exc:
-            raise FMUSweepError(f"the FMU refused doStep at t = {self.time:.6g} s "
+            raise FMUSweepError(f"the FMU refused doStep at t = {t:.6g} s "
                                 f"(status {exc.status})") from None
-        self.time += dt
 
     def close(self) -> None:
         self.host.close()
