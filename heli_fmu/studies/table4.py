@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-from ..physics import conventions as C
 from ..physics.inflow.registry import PAPER_MODELS
 from .report import markdown_table, signed, write_csv, write_text
 from .runner import Context, trim

@@ -14,7 +14,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from heli_fmu.physics import conventions as C
 from heli_fmu.physics.inflow.registry import PAPER_MODELS
 
 from tests.regression.make_reference import DATA, compute

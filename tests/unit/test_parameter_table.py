@@ -8,7 +8,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from heli_fmu.physics import conventions as C
 from heli_fmu.data.config import PARAMETER_INFO, load_helicopter
 from heli_fmu.physics.kernel_params import (ARRAY_COUNTS, FROM_TABLE, RECORD_DTYPE, KernelParams,
                                     kernel_params)

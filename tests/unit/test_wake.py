@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from heli_fmu.physics import conventions as C
 from heli_fmu.physics.airframe import (WAKE_BAND, airframe_loads, fuselage_loads,
                                        stabilisers_in_wake, wake_fraction, wake_velocity)
 from heli_fmu.data.config import load_helicopter
